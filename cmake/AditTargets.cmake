@@ -1,0 +1,40 @@
+# Warning, sanitizer and include conventions shared by every Adit target.
+
+function(adit_target_defaults target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow=local
+                                           -Wnon-virtual-dtor)
+  if(ADIT_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(ADIT_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined
+                                             -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# adit_component(NAME [PUBLIC_LIBS ...] [PRIVATE_LIBS ...])
+# A static library `adit_NAME` from src/NAME/*.cpp.
+function(adit_component name)
+  cmake_parse_arguments(ARG "" "" "PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp")
+  add_library(adit_${name} STATIC ${sources})
+  target_include_directories(adit_${name} PUBLIC "${PROJECT_SOURCE_DIR}/include"
+                                          PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/${name}")
+  target_link_libraries(adit_${name} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
+  set_target_properties(adit_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  adit_target_defaults(adit_${name})
+endfunction()
+
+# adit_test_dir(NAME LIBS ...): one GoogleTest binary `test_NAME` from tests/NAME/test_*.cpp.
+function(adit_test_dir name)
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
+  add_executable(test_${name} ${sources})
+  target_link_libraries(test_${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(test_${name} PRIVATE
+    ADIT_SHARED_DATA="${ADIT_SHARED_DATA}"
+    ADIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ADIT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  adit_target_defaults(test_${name})
+  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+endfunction()

@@ -1,0 +1,16 @@
+#pragma once
+// Subcommands of adit-map. Each registers itself on the app and runs from its callback;
+// errors propagate as exceptions that main() turns into a message and an exit code.
+
+namespace CLI {
+class App;
+}
+
+namespace adit::map_tools {
+
+/// Exit codes shared by every subcommand.
+enum Exit : int { ok = 0, failure = 1, usage = 2 };
+
+void add_info_command(CLI::App& app);
+
+}  // namespace adit::map_tools

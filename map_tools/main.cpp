@@ -1,0 +1,29 @@
+// adit-map: tools for the people who build and check mine maps.
+
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+
+#include "adit/io/read.hpp"
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "adit-map: build, georeference, pack and inspect the point cloud maps that Adit "
+      "localizes against."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "adit-map 0.1.0");
+  adit::map_tools::add_info_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const adit::io::ReadError& e) {
+    std::cerr << "adit-map: error: " << e.what() << '\n';
+    return adit::map_tools::usage;
+  } catch (const std::exception& e) {
+    std::cerr << "adit-map: error: " << e.what() << '\n';
+    return adit::map_tools::failure;
+  }
+  return adit::map_tools::ok;
+}

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages Adit builds, tests and benchmarks with.
+# Safe to re-run: packages already present are skipped, and apt is only
+# consulted when something is missing.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  build-essential cmake ccache clang-format pkg-config git
+  # engine
+  libpcl-dev libeigen3-dev libflann-dev liboctomap-dev liblzf-dev
+  libgeographiclib-dev libproj-dev proj-bin libtbb-dev libembree-dev
+  libceres-dev
+  # server, apps and tests
+  libboost-dev nlohmann-json3-dev libspdlog-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev curl
+  # independent readers and the benchmark peer
+  python3 python3-open3d python3-numpy python3-matplotlib
+  # viewer browser test
+  chromium
+)
+# Node.js (for the viewer's browser test) may come from elsewhere than Debian;
+# only ask Debian for it when no node is on PATH.
+command -v node >/dev/null 2>&1 || packages+=(nodejs npm)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+if [ "$(id -u)" -ne 0 ]; then
+  echo "install-deps: missing packages: ${missing[*]}" >&2
+  echo "install-deps: run this script as root (or: sudo $0)" >&2
+  exit 1
+fi
+
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -q
+apt-get install -y -q --no-install-recommends "${missing[@]}"

@@ -1,0 +1,13 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One folder per module; each holds its own CMakeLists.txt.
+file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*")
+foreach(dir IN LISTS test_dirs)
+  if(IS_DIRECTORY "${dir}" AND EXISTS "${dir}/CMakeLists.txt")
+    get_filename_component(name "${dir}" NAME)
+    if(NOT ADIT_IO_ONLY OR name MATCHES "^(io|server)$")
+      add_subdirectory("${dir}")
+    endif()
+  endif()
+endforeach()
