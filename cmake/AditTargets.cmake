@@ -1,15 +1,26 @@
 # Warning, sanitizer and include conventions shared by every Adit target.
 
+# The sanitizer build (ADIT_SANITIZE=ON) instruments only the targets that parse
+# untrusted input: the I/O layer, the server and their tests (ADIT_SANITIZED_TARGETS).
+# Everything else is built as usual and links the sanitizer runtime through adit_io.
+set(ADIT_SANITIZED_TARGETS adit_io adit_server adit-server test_io test_server adit-map
+    CACHE STRING "Targets instrumented by the sanitizer build")
+
 function(adit_target_defaults target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow=local
                                            -Wnon-virtual-dtor)
   if(ADIT_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
-  if(ADIT_SANITIZE)
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined
+  if(ADIT_SANITIZE AND target IN_LIST ADIT_SANITIZED_TARGETS)
+    target_compile_options(${target} PRIVATE -g -fsanitize=address,undefined
                                              -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+    get_target_property(type ${target} TYPE)
+    if(type STREQUAL "STATIC_LIBRARY")
+      target_link_options(${target} INTERFACE -fsanitize=address,undefined)
+    else()
+      target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+    endif()
   endif()
 endfunction()
 

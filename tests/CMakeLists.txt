@@ -6,7 +6,8 @@ file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOU
 foreach(dir IN LISTS test_dirs)
   if(IS_DIRECTORY "${dir}" AND EXISTS "${dir}/CMakeLists.txt")
     get_filename_component(name "${dir}" NAME)
-    if(NOT ADIT_IO_ONLY OR name MATCHES "^(io|server)$")
+    # The sanitizer build runs only the tests of the code it instruments.
+    if(NOT ADIT_SANITIZE OR name MATCHES "^(io|server|cli)$")
       add_subdirectory("${dir}")
     endif()
   endif()
