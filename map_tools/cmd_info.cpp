@@ -62,9 +62,9 @@ void print_text(const nlohmann::json& j, const io::ReadResult& r) {
   const Bounds b = bounds(r.cloud);
   if (b.valid()) {
     for (int a = 0; a < 3; ++a)
-      std::cout << "  " << "xyz"[a] << "           " << fixed(b.min[a], 4) << " .. "
-                << fixed(b.max[a], 4) << "  (extent " << fixed(b.max[a] - b.min[a], 4)
-                << " m)\n";
+      std::cout << "  "
+                << "xyz"[a] << "           " << fixed(b.min[a], 4) << " .. " << fixed(b.max[a], 4)
+                << "  (extent " << fixed(b.max[a] - b.min[a], 4) << " m)\n";
   }
   if (r.cloud.crs.empty()) {
     std::cout << "  crs         none in file\n";

@@ -12,5 +12,9 @@ namespace adit::map_tools {
 enum Exit : int { ok = 0, failure = 1, usage = 2 };
 
 void add_info_command(CLI::App& app);
+void add_simulate_command(CLI::App& app);
+void add_georef_command(CLI::App& app);
+void add_pack_command(CLI::App& app);
+void add_inspect_command(CLI::App& app);
 
 }  // namespace adit::map_tools

@@ -14,10 +14,17 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "adit-map 0.1.0");
   adit::map_tools::add_info_command(app);
+  adit::map_tools::add_simulate_command(app);
+  adit::map_tools::add_georef_command(app);
+  adit::map_tools::add_pack_command(app);
+  adit::map_tools::add_inspect_command(app);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a subcommand already said what went wrong
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int rc = app.exit(e);  // prints help, version or the usage error
+    return rc == 0 ? adit::map_tools::ok : adit::map_tools::usage;
   } catch (const adit::io::ReadError& e) {
     std::cerr << "adit-map: error: " << e.what() << '\n';
     return adit::map_tools::usage;

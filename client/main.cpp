@@ -1,0 +1,145 @@
+// adit: localize a scan against a map on an adit-server, or list its maps.
+// Exit codes: 0 localized, 3 not localized, 2 usage or input error (including the
+// server's 4xx), 1 server or network error.
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "http.hpp"
+#include "report.hpp"
+#include "upload.hpp"
+
+namespace {
+
+using namespace adit::client;
+
+constexpr int kLocalized = 0, kServerError = 1, kUsage = 2, kNotLocalized = 3;
+
+int exit_for_status(int status) {
+  return status >= 400 && status < 500 ? kUsage : kServerError;
+}
+
+std::map<std::string, std::string> auth_headers(const std::string& token) {
+  if (token.empty()) return {};
+  return {{"Authorization", "Bearer " + token}};
+}
+
+int run_localize(const std::string& server, const LocalizeArgs& args, const std::string& token,
+                 bool json_out, const std::string& out_file, double timeout_s) {
+  const Url url = parse_url(server);
+  const Upload up = build_upload(args);
+  ProgressDisplay progress("upload " + args.scan.filename().string(), ::isatty(2) != 0);
+  auto headers = auth_headers(token);
+  headers["Content-Type"] = up.content_type;
+  headers["Accept"] = "application/json";
+  const Reply reply = request(
+      url, "POST", up.path, up.body, headers,
+      [&](std::size_t sent, std::size_t total) { progress.update(sent, total); }, timeout_s);
+  progress.done();
+  if (reply.status != 200) {
+    std::cerr << "adit: " << describe_problem(reply.status, reply.body) << "\n";
+    return exit_for_status(reply.status);
+  }
+  nlohmann::json result;
+  try {
+    result = nlohmann::json::parse(reply.body);
+  } catch (const std::exception& e) {
+    throw NetworkError(std::string("the server's answer is not JSON: ") + e.what());
+  }
+  if (!out_file.empty()) {
+    std::ofstream out(out_file);
+    out << result.dump(2) << "\n";
+    if (!out) throw UsageError("-o " + out_file + ": cannot write");
+  }
+  if (json_out) {
+    std::cout << result.dump(2) << "\n";
+  } else {
+    print_result(std::cout, result);
+  }
+  return result.value("localized", false) ? kLocalized : kNotLocalized;
+}
+
+int run_maps(const std::string& server, const std::string& token, bool json_out, double timeout_s) {
+  const Url url = parse_url(server);
+  const Reply reply = request(url, "GET", "/v1/maps", "", auth_headers(token), {}, timeout_s);
+  if (reply.status != 200) {
+    std::cerr << "adit: " << describe_problem(reply.status, reply.body) << "\n";
+    return exit_for_status(reply.status);
+  }
+  const auto maps = nlohmann::json::parse(reply.body);
+  if (json_out) {
+    std::cout << maps.dump(2) << "\n";
+  } else {
+    print_maps(std::cout, maps);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"adit: find where a LiDAR scan is in a mine's survey grid, using an adit-server."};
+  app.require_subcommand(1);
+  std::string server = "http://127.0.0.1:8080";
+  std::string token;
+  if (const char* env = std::getenv("ADIT_TOKEN")) token = env;
+  bool json_out = false;
+  double timeout_s = 600;
+
+  auto* loc = app.add_subcommand("localize", "Upload a scan and print where it is");
+  LocalizeArgs args;
+  std::string scan, trajectory, out_file;
+  loc->add_option("--server", server, "Server URL, http://HOST:PORT")->capture_default_str();
+  loc->add_option("--map", args.map, "Map name on the server (see `adit maps`)")->required();
+  loc->add_option("scan", scan, "Scan file: LAS, PLY, PCD or XYZ")->required();
+  loc->add_option("--trajectory", trajectory,
+                  "TUM trajectory of the scan (t x y z qx qy qz qw), returned in the grid");
+  loc->add_flag("--gravity-aligned", args.gravity_aligned,
+                "The scan's z axis is up: search x, y, z and yaw only");
+  loc->add_option("--prior", args.prior, "E,N,H,R: search within R metres of grid point E,N,H");
+  loc->add_option("--format", args.format, "Scan format (las, pcd, ply, xyz); default: detect");
+  loc->add_option("--max-hypotheses", args.max_hypotheses, "Distinct candidates returned")
+      ->check(CLI::Range(1, 100));
+  loc->add_option("--timeout-ms", args.timeout_ms, "Server-side localization budget, ms")
+      ->check(CLI::Range(1, 600000));
+  loc->add_flag("--json", json_out, "Print the server's JSON instead of the readable block");
+  loc->add_option("-o,--output", out_file, "Also write the JSON result to this file");
+  loc->add_option("--token", token, "Bearer token (default: $ADIT_TOKEN)");
+  loc->add_option("--timeout", timeout_s, "Seconds to wait for the whole exchange")
+      ->capture_default_str();
+
+  auto* maps = app.add_subcommand("maps", "List the server's maps");
+  maps->add_option("--server", server, "Server URL, http://HOST:PORT")->capture_default_str();
+  maps->add_flag("--json", json_out, "Print the server's JSON");
+  maps->add_option("--token", token, "Bearer token (default: $ADIT_TOKEN)");
+  maps->add_option("--timeout", timeout_s, "Seconds to wait")->capture_default_str();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kUsage;
+  }
+  try {
+    if (loc->parsed()) {
+      args.scan = scan;
+      if (!trajectory.empty()) args.trajectory = trajectory;
+      return run_localize(server, args, token, json_out, out_file, timeout_s);
+    }
+    return run_maps(server, token, json_out, timeout_s);
+  } catch (const UsageError& e) {
+    std::cerr << "adit: " << e.what() << "\n";
+    return kUsage;
+  } catch (const NetworkError& e) {
+    std::cerr << "adit: " << e.what() << "\n";
+    return kServerError;
+  } catch (const std::exception& e) {
+    std::cerr << "adit: " << e.what() << "\n";
+    return kServerError;
+  }
+}

@@ -1,0 +1,66 @@
+#pragma once
+// Everything the Localizer does, with defaults and units. Feature scales are taken from
+// the map package's build parameters when it records them (FPFH depends on density:
+// query features must be computed at the map's voxel size).
+
+#include "adit/localize/verdict.hpp"
+#include "adit/localize/verification.hpp"
+#include "adit/registration/downsample.hpp"
+#include "adit/registration/feature_matching.hpp"
+#include "adit/registration/fpfh.hpp"
+#include "adit/registration/icp.hpp"
+#include "adit/registration/normals.hpp"
+#include "adit/registration/ransac.hpp"
+
+namespace adit::localize {
+
+struct LocalizerConfig {
+  int min_points = 200;  ///< fewer scan points after NaN removal: refused (422)
+
+  /// Coarse cloud for features and RANSAC: the map's voxel (0.5 m by default).
+  registration::DownsampleConfig coarse;
+  /// Fine cloud for ICP and verification.
+  registration::DownsampleConfig fine = [] {
+    registration::DownsampleConfig c;
+    c.voxel_size = 0.2f;
+    return c;
+  }();
+  registration::NormalConfig coarse_normals;  ///< radius 1 m, as the map
+  registration::NormalConfig fine_normals = [] {
+    registration::NormalConfig c;
+    c.radius = 0.6f;
+    return c;
+  }();
+  registration::InteriorConfig interior;  ///< normal orientation without a trajectory
+  registration::FpfhConfig fpfh;          ///< radius 2.5 m, as the map
+  registration::FeatureIndexConfig feature_index;
+  registration::MatchConfig matching = [] {
+    registration::MatchConfig c;
+    c.k = 3;  // NOTES.md: 1-NN FPFH rarely repeats between a mobile scan and a map
+    c.checks = 128;
+    c.threads = 2;
+    return c;
+  }();
+  registration::RansacConfig ransac = [] {
+    registration::RansacConfig c;
+    c.max_iterations = 200'000;
+    c.num_hypotheses = 12;
+    c.distinct_translation = 2.0;
+    c.distinct_rotation_deg = 20.0;
+    c.num_threads = 2;
+    return c;
+  }();
+  /// ICP in stages of shrinking correspondence distance (m).
+  double icp_coarse_distance = 1.0;
+  double icp_fine_distance = 0.3;
+  registration::IcpConfig icp;
+  /// Hypotheses closer than this after ICP are one (m, deg).
+  double merge_translation = 0.5;
+  double merge_rotation_deg = 5.0;
+  /// A gravity-aligned claim is refused when the refined pose tilts the scan more (deg).
+  double max_gravity_tilt_deg = 3.0;
+  VerificationConfig verification;
+  VerdictConfig verdict;
+};
+
+}  // namespace adit::localize

@@ -1,0 +1,44 @@
+#pragma once
+// The verdict: `localized` only when the best hypothesis is well supported, clearly better
+// than the next distinct one, and constrained in every direction to the caller's tolerance.
+// Otherwise `no_overlap`, `ambiguous` or `degenerate`, with the evidence.
+
+#include <string>
+#include <vector>
+
+#include "adit/localize/result.hpp"
+#include "adit/registration/information.hpp"
+
+namespace adit::localize {
+
+struct VerdictConfig {
+  /// Best score below this: nothing in the map fits (a scan from elsewhere).
+  double min_score = 0.35;
+  /// Second-best distinct score / best score at or above this: ambiguous.
+  double ambiguity_ratio = 0.85;
+  /// Points closer than this (m) are not independent evidence: the covariance is
+  /// inflated by (points per cell of this size), since neighbouring residuals correlate.
+  double correlation_length = 1.0;
+};
+
+struct Verdict {
+  bool localized = false;
+  Reason reason = Reason::none;
+  std::string detail;
+  double ambiguity_ratio = 0;
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  std::vector<std::string> degenerate_directions;
+};
+
+struct VerdictInput {
+  std::vector<Hypothesis> hypotheses;  ///< verified, best first, pairwise distinct
+  registration::Information information;  ///< of the best hypothesis' final ICP
+  double sigma = 0.05;              ///< m, residual scale (the best's inlier RMSE)
+  double points_per_cell = 1.0;     ///< scan points per correlation cell (>= 1)
+  double tolerance_m = 0.3;         ///< 1σ accepted along a weak direction
+  double tolerance_deg = 1.0;
+};
+
+Verdict decide(const VerdictInput& input, const VerdictConfig& config = {});
+
+}  // namespace adit::localize

@@ -1,0 +1,107 @@
+#pragma once
+// Global registration, the seed paper's pipeline: downsample -> oriented normals -> FPFH ->
+// feature correspondences -> RANSAC (best few distinct hypotheses) -> ICP on finer points.
+//
+// The target (map) side is prepared once (prepare_cloud with build_feature_index) and
+// reused for any number of queries; register_prepared is const on both inputs and
+// re-entrant. Stage times are measured with steady_clock and returned, never printed.
+//
+// Defaults are the mine defaults (Baek et al.: 0.5 m feature voxels, 1 m normals, 2.5 m
+// FPFH, 2.5 m RANSAC inlier distance; 0.2 m ICP voxels, 0.5 m max correspondence).
+// Outdoor scans (spinning LiDAR, sparse at range) want coarser features, e.g. 0.5 m voxels
+// with 1.5 m normals and 3 m FPFH: see tests/registration/test_real_pairs.cpp.
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <vector>
+
+#include "adit/registration/downsample.hpp"
+#include "adit/registration/feature_matching.hpp"
+#include "adit/registration/fpfh.hpp"
+#include "adit/registration/icp.hpp"
+#include "adit/registration/normals.hpp"
+#include "adit/registration/point_index.hpp"
+#include "adit/registration/ransac.hpp"
+#include "adit/registration/types.hpp"
+
+namespace adit::registration {
+
+struct GlobalRegistrationConfig {
+  DownsampleConfig feature_downsample;  ///< default 0.5 m voxels, isolated points removed
+  NormalConfig feature_normals;         ///< default 1 m radius
+  FpfhConfig fpfh;                      ///< default 2.5 m radius
+  FeatureIndexConfig feature_index;
+  MatchConfig match;
+  RansacConfig ransac;
+  DownsampleConfig icp_downsample = [] {
+    DownsampleConfig c;
+    c.voxel_size = 0.2f;
+    return c;
+  }();
+  NormalConfig icp_normals = [] {
+    NormalConfig c;
+    c.radius = 0.5f;
+    c.max_neighbors = 30;
+    return c;
+  }();
+  InteriorConfig interior;  ///< normal orientation when a cloud has no viewpoints
+  IcpConfig icp;
+  int refine_hypotheses = 3;  ///< RANSAC hypotheses refined by ICP (best first)
+  int num_threads = 1;        ///< for RANSAC, ICP, matching and FPFH
+};
+
+/// Seconds spent in each stage.
+struct StageTimes {
+  double downsample = 0, normals = 0, fpfh = 0, feature_index = 0;  // per cloud preparation
+  double matching = 0, ransac = 0, icp = 0;                         // per registration
+  double total = 0;
+};
+
+/// A cloud ready for registration: feature-scale points with oriented normals and FPFH,
+/// ICP-scale points with oriented normals, and their search indices.
+struct PreparedCloud {
+  Points feature_points;
+  Normals feature_normals;
+  FpfhResult fpfh;
+  Points icp_points;  ///< points whose normal is valid
+  Normals icp_normals;
+  std::unique_ptr<PointIndex> feature_point_index;  ///< over feature_points (validation)
+  std::unique_ptr<PointIndex> icp_point_index;      ///< over icp_points (ICP target)
+  std::unique_ptr<FeatureIndex> feature_index;      ///< over fpfh (target side only)
+  StageTimes times;
+};
+
+/// Prepares `points`. Normals are oriented toward `viewpoints` (e.g. the trajectory, or
+/// the sensor origin of a single scan) or, when it has no positions, toward the drift's
+/// interior. Throws std::invalid_argument on empty or non-finite input.
+PreparedCloud prepare_cloud(const Points& points, const Viewpoints& viewpoints,
+                            bool build_feature_index, const GlobalRegistrationConfig& config);
+
+struct RegistrationCandidate {
+  Hypothesis coarse;  ///< RANSAC's hypothesis (scores at the feature scale)
+  IcpResult refined;  ///< ICP from it, on the ICP-scale points
+};
+
+struct GlobalRegistrationResult {
+  /// Refined candidates, best first (ICP fitness, then inlier RMSE), pairwise distinct.
+  std::vector<RegistrationCandidate> candidates;
+  /// fitness of the second candidate / the first (0 when there is one): near 1 = ambiguous.
+  double ambiguity_ratio = 0.0;
+  RansacStats ransac;
+  std::size_t correspondences = 0;
+  StageTimes times;  ///< matching, ransac, icp, total of this call
+  bool found() const { return !candidates.empty(); }
+  const RegistrationCandidate& best() const { return candidates.front(); }
+};
+
+/// Registers a prepared source against a prepared target (which must have its feature
+/// index). Throws std::invalid_argument when the target has none.
+GlobalRegistrationResult register_prepared(const PreparedCloud& source, const PreparedCloud& target,
+                                           const GlobalRegistrationConfig& config = {});
+
+/// Convenience: prepares both clouds and registers them; times include the preparation.
+GlobalRegistrationResult register_global(const Points& source, const Viewpoints& source_views,
+                                         const Points& target, const Viewpoints& target_views,
+                                         const GlobalRegistrationConfig& config = {});
+
+}  // namespace adit::registration

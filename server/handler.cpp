@@ -1,0 +1,333 @@
+#include "handler.hpp"
+
+#include <chrono>
+#include <memory>
+
+#include "adit/io/read.hpp"
+#include "adit/io/tum.hpp"
+#include "multipart.hpp"
+#include "openapi.hpp"
+#include "problem.hpp"
+#include "result_json.hpp"
+
+namespace adit::server {
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+namespace beast = boost::beast;
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+json map_extra(const MapEntry* map) {
+  if (map == nullptr) return nullptr;
+  return json{{"map", map->name}, {"map_version", map->version}};
+}
+
+void name_map(Response& res, const MapEntry* map) {
+  if (map == nullptr) return;
+  res.set("X-Adit-Map", map->name);
+  res.set("X-Adit-Map-Version", map->version);
+}
+
+Response problem(const HttpError& e, const std::string& target, unsigned version, bool keep_alive,
+                 const MapEntry* map) {
+  json extra = e.extra().is_object() ? e.extra() : json::object();
+  if (map != nullptr) extra.update(map_extra(map));
+  Response res = problem_response(e.status(), e.what(), target, version, keep_alive, extra);
+  name_map(res, map);
+  return res;
+}
+
+json map_summary(const MapEntry& m) {
+  json j = m.info.is_object() ? m.info : json::object();
+  j["name"] = m.name;
+  j["version"] = m.version;
+  return j;
+}
+
+bool constant_time_equal(std::string_view a, std::string_view b) {
+  unsigned char diff = a.size() == b.size() ? 0 : 1;
+  const std::size_t n = std::min(a.size(), b.size());
+  for (std::size_t i = 0; i < n; ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+// The parts of a localize request once its body is split.
+struct Upload {
+  std::string_view scan;
+  std::string scan_name = "scan";
+  std::string_view trajectory;
+  bool has_trajectory = false;
+};
+
+Upload split_multipart(std::string_view body, const std::string& boundary, LocalizeRequest& lr) {
+  std::vector<MultipartPart> parts;
+  try {
+    parts = parse_multipart(body, boundary);
+  } catch (const MultipartError& e) {
+    throw HttpError(http::status::bad_request, e.what());
+  }
+  Upload up;
+  bool have_scan = false, have_options = false;
+  for (const auto& p : parts) {
+    if (p.name == "scan") {
+      if (have_scan) throw HttpError(http::status::bad_request, "multipart: two 'scan' parts");
+      have_scan = true;
+      up.scan = p.data;
+      if (!p.filename.empty()) up.scan_name = p.filename;
+    } else if (p.name == "trajectory") {
+      if (up.has_trajectory) {
+        throw HttpError(http::status::bad_request, "multipart: two 'trajectory' parts");
+      }
+      up.has_trajectory = true;
+      up.trajectory = p.data;
+    } else if (p.name == "options") {
+      if (have_options)
+        throw HttpError(http::status::bad_request, "multipart: two 'options' parts");
+      have_options = true;
+      apply_options_json(p.data, lr);
+    } else {
+      throw HttpError(http::status::bad_request, "multipart: unknown part '" + p.name +
+                                                     "'; expected scan, trajectory, options");
+    }
+  }
+  if (!have_scan) throw HttpError(http::status::bad_request, "multipart: no 'scan' part");
+  return up;
+}
+
+}  // namespace
+
+Handler::Handler(const MapRegistry& maps, Metrics& metrics, HandlerConfig config)
+    : maps_(maps), metrics_(metrics), config_(std::move(config)) {}
+
+bool Handler::authorized(const RequestHeader& header) const {
+  if (config_.token.empty()) return true;
+  const auto it = header.find(http::field::authorization);
+  if (it == header.end()) return false;
+  const std::string_view value = it->value();
+  constexpr std::string_view scheme = "bearer ";  // auth schemes are case-insensitive
+  if (value.size() < scheme.size() || !beast::iequals(value.substr(0, scheme.size()), scheme)) {
+    return false;
+  }
+  return constant_time_equal(value.substr(scheme.size()), config_.token);
+}
+
+std::optional<Response> Handler::check_header(const RequestHeader& header) const {
+  const std::string_view target = header.target();
+  const std::string_view path = target.substr(0, target.find('?'));
+  if (path == "/healthz" || authorized(header)) return std::nullopt;
+  Response res = problem_response(
+      http::status::unauthorized,
+      header.find(http::field::authorization) == header.end()
+          ? "this server requires 'Authorization: Bearer <token>' on every route but /healthz"
+          : "the bearer token is not valid for this server",
+      std::string(path), header.version(), false);
+  res.set(http::field::www_authenticate, "Bearer realm=\"adit\"");
+  return res;
+}
+
+Routed Handler::route(Request&& req) const {
+  Routed out;
+  out.version = req.version();
+  out.keep_alive = req.keep_alive();
+  out.target = std::string(req.target());
+  const MapEntry* map = nullptr;
+  try {
+    if (auto denied = check_header(req)) {
+      out.response = std::move(*denied);
+      return out;
+    }
+    const Target target = parse_target(req.target());
+    out.target = target.path;
+    const auto only = [&](http::verb verb) {
+      if (req.method() == verb) return;
+      throw HttpError(http::status::method_not_allowed,
+                      std::string(req.method_string()) + " is not allowed on " + target.path +
+                          "; use " + std::string(http::to_string(verb)),
+                      json{{"allow", std::string(http::to_string(verb))}});
+    };
+    const auto ok = [&](const json& body) {
+      return json_response(http::status::ok, body, out.version, out.keep_alive);
+    };
+    const std::string& p = target.path;
+    if (p == "/healthz") {
+      only(http::verb::get);
+      out.response = ok(json{{"status", "ok"}});
+    } else if (p == "/readyz") {
+      only(http::verb::get);
+      if (maps_.size() == 0) {
+        throw HttpError(http::status::service_unavailable, "no map is loaded");
+      }
+      json names = json::array();
+      for (const auto* m : maps_.all()) names.push_back(m->name);
+      out.response = ok(json{{"status", "ready"}, {"maps", names}});
+    } else if (p == "/metrics") {
+      only(http::verb::get);
+      Response res{http::status::ok, out.version};
+      res.set(http::field::server, kServerName);
+      res.set(http::field::content_type, "text/plain; version=0.0.4; charset=utf-8");
+      res.keep_alive(out.keep_alive);
+      res.body() = metrics_.render();
+      res.prepare_payload();
+      out.response = std::move(res);
+    } else if (p == "/openapi.json") {
+      only(http::verb::get);
+      out.response = ok(openapi_document());
+    } else if (p == "/v1/maps" || p == "/v1/maps/") {
+      only(http::verb::get);
+      json list = json::array();
+      for (const auto* m : maps_.all()) list.push_back(map_summary(*m));
+      out.response = ok(json{{"maps", list}});
+    } else if (p.rfind("/v1/maps/", 0) == 0) {
+      std::string rest = p.substr(9);
+      const auto slash = rest.find('/');
+      const std::string name = rest.substr(0, slash);
+      const std::string tail = slash == std::string::npos ? "" : rest.substr(slash);
+      if (tail != "" && tail != "/localize") {
+        throw HttpError(http::status::not_found, "no route " + p);
+      }
+      map = maps_.find(name);
+      if (map == nullptr) {
+        std::string known;
+        for (const auto* m : maps_.all()) known += (known.empty() ? "" : ", ") + m->name;
+        throw HttpError(http::status::not_found, "no map named '" + name + "' (maps: " +
+                                                     (known.empty() ? "none" : known) + ")");
+      }
+      if (tail.empty()) {
+        only(http::verb::get);
+        out.response = ok(map_summary(*map));
+        name_map(*out.response, map);
+      } else {
+        only(http::verb::post);
+        return localize(std::move(req), *map, target);
+      }
+    } else {
+      throw HttpError(http::status::not_found, "no route " + p + "; see /openapi.json");
+    }
+  } catch (const HttpError& e) {
+    out.response = problem(e, out.target, out.version, out.keep_alive, map);
+    if (e.status() == http::status::method_not_allowed && e.extra().contains("allow")) {
+      out.response->set(http::field::allow, e.extra()["allow"].get<std::string>());
+    }
+  }
+  return out;
+}
+
+Routed Handler::localize(Request&& req, const MapEntry& map, const Target& target) const {
+  Routed out;
+  out.version = req.version();
+  out.keep_alive = req.keep_alive();
+  out.target = target.path;
+  out.map = &map;
+  auto lr = std::make_shared<LocalizeRequest>();
+  apply_query(target.query, *lr);
+  std::string boundary;
+  const std::string content_type = std::string(req[http::field::content_type]);
+  std::string base = content_type.substr(0, content_type.find(';'));
+  for (auto& c : base) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  while (!base.empty() && base.back() == ' ') base.pop_back();
+  if (base == "multipart/form-data") {
+    try {
+      boundary = multipart_boundary(content_type);
+    } catch (const MultipartError& e) {
+      throw HttpError(http::status::bad_request, e.what());
+    }
+  } else if (!base.empty() && base != "application/octet-stream") {
+    throw HttpError(http::status::unsupported_media_type,
+                    "Content-Type '" + content_type +
+                        "' is not accepted: send the scan file as application/octet-stream, or "
+                        "multipart/form-data with parts scan, trajectory, options");
+  }
+  if (req.body().empty()) {
+    throw HttpError(http::status::bad_request,
+                    "the request body is empty: send the scan file (LAS, PLY, PCD or XYZ)");
+  }
+  auto request = std::make_shared<Request>(std::move(req));
+  const auto queued_at = Clock::now();
+  const MapEntry* entry = &map;
+  Metrics* metrics = &metrics_;
+  const unsigned version = out.version;
+  const bool keep_alive = out.keep_alive;
+  const std::string path = out.target;
+  out.job = [request, lr, boundary, queued_at, entry, metrics, version, keep_alive, path] {
+    const double queue_ms = ms_since(queued_at);
+    try {
+      const auto& body = request->body();
+      const std::string_view bytes(body.data(), body.size());
+      Upload up;
+      if (boundary.empty()) {
+        up.scan = bytes;
+      } else {
+        up = split_multipart(bytes, boundary, *lr);
+      }
+      const auto t_decode = Clock::now();
+      io::ReadResult read;
+      try {
+        read = io::read_cloud(std::as_bytes(std::span(up.scan.data(), up.scan.size())),
+                              up.scan_name, lr->format);
+      } catch (const io::UnsupportedFormat& e) {
+        throw HttpError(http::status::unsupported_media_type, e.what());
+      } catch (const io::ReadError& e) {
+        throw HttpError(http::status::unsupported_media_type,
+                        std::string(e.what()) + " (send LAS 1.2-1.4, PLY, PCD or XYZ text)");
+      }
+      Trajectory trajectory;
+      if (up.has_trajectory) {
+        try {
+          trajectory = io::parse_tum(up.trajectory, "trajectory");
+        } catch (const io::ReadError& e) {
+          throw HttpError(http::status::bad_request, e.what());
+        }
+        if (trajectory.empty()) {
+          throw HttpError(http::status::bad_request, "trajectory: no poses in the TUM text");
+        }
+      }
+      const double decode_ms = ms_since(t_decode);
+      localize::LocalizationResult result;
+      try {
+        result = entry->localize(read.cloud, trajectory, lr->options);
+      } catch (const localize::UnusableInput& e) {
+        throw HttpError(http::status::unprocessable_entity, e.what());
+      }
+      if (result.map_name.empty()) result.map_name = entry->name;
+      if (result.map_version.empty()) result.map_version = entry->version;
+      metrics->record_stage("queue", queue_ms / 1000.0);
+      metrics->record_stage("decode", decode_ms / 1000.0);
+      for (const auto& s : result.timing) metrics->record_stage(s.stage, s.ms / 1000.0);
+      Response res = json_response(
+          http::status::ok,
+          result_json(result, up.has_trajectory, {{"queue", queue_ms}, {"decode", decode_ms}}),
+          version, keep_alive);
+      name_map(res, entry);
+      return res;
+    } catch (const HttpError& e) {
+      return problem(e, path, version, keep_alive, entry);
+    } catch (const std::exception& e) {
+      return problem(HttpError(http::status::internal_server_error,
+                               std::string("localization failed: ") + e.what()),
+                     path, version, keep_alive, entry);
+    }
+  };
+  return out;
+}
+
+Response Handler::busy(const Routed& routed, std::size_t queue_capacity) const {
+  Response res = problem(
+      HttpError(http::status::service_unavailable,
+                "the compute queue is full (" + std::to_string(queue_capacity) +
+                    " jobs waiting); retry after " + std::to_string(config_.retry_after_s) + " s"),
+      routed.target, routed.version, routed.keep_alive, routed.map);
+  res.set(http::field::retry_after, std::to_string(config_.retry_after_s));
+  return res;
+}
+
+Response Handler::handle(Request&& request) const {
+  Routed routed = route(std::move(request));
+  if (routed.response) return std::move(*routed.response);
+  return routed.job();
+}
+
+}  // namespace adit::server

@@ -1,0 +1,41 @@
+#include "listener.hpp"
+
+#include <boost/asio/post.hpp>
+#include <boost/asio/strand.hpp>
+
+namespace adit::server {
+
+Listener::Listener(const SessionContext& context, const tcp::endpoint& endpoint,
+                   OnSession on_session)
+    : ctx_(context), acceptor_(net::make_strand(context.ioc)), on_session_(std::move(on_session)) {
+  acceptor_.open(endpoint.protocol());
+  acceptor_.set_option(net::socket_base::reuse_address(true));
+  acceptor_.bind(endpoint);
+  acceptor_.listen(net::socket_base::max_listen_connections);
+}
+
+void Listener::start() {
+  net::post(acceptor_.get_executor(), [self = shared_from_this()] { self->do_accept(); });
+}
+
+void Listener::stop() {
+  net::post(acceptor_.get_executor(), [self = shared_from_this()] {
+    beast::error_code ec;
+    self->acceptor_.close(ec);
+  });
+}
+
+void Listener::do_accept() {
+  acceptor_.async_accept(net::make_strand(ctx_.ioc), [self = shared_from_this()](
+                                                         beast::error_code ec, tcp::socket socket) {
+    if (ec == net::error::operation_aborted || !self->acceptor_.is_open()) return;
+    if (!ec) {
+      auto session = std::make_shared<Session>(std::move(socket), self->ctx_);
+      self->on_session_(session);
+      session->start();
+    }
+    self->do_accept();
+  });
+}
+
+}  // namespace adit::server

@@ -1,0 +1,191 @@
+#include "session.hpp"
+
+#include <boost/asio/dispatch.hpp>
+#include <boost/asio/post.hpp>
+
+#include "problem.hpp"
+
+namespace adit::server {
+namespace {
+
+bool closed_by_peer(const beast::error_code& ec) {
+  return ec == http::error::end_of_stream || ec == http::error::partial_message ||
+         ec == net::error::eof || ec == net::error::connection_reset ||
+         ec == net::error::operation_aborted || ec == beast::error::timeout ||
+         ec == net::error::broken_pipe || ec == net::error::bad_descriptor;
+}
+
+}  // namespace
+
+Session::Session(tcp::socket&& socket, const SessionContext& context)
+    : stream_(std::move(socket)), ctx_(context) {}
+
+void Session::start() {
+  net::dispatch(stream_.get_executor(), [self = shared_from_this()] { self->do_read(); });
+}
+
+void Session::stop() {
+  net::post(stream_.get_executor(), [self = shared_from_this()] {
+    self->stopping_ = true;
+    if (self->state_ == State::idle) self->close();
+  });
+}
+
+void Session::do_read() {
+  if (stopping_) return close();
+  state_ = State::idle;
+  parser_.emplace();
+  parser_->body_limit(ctx_.transport.body_limit);
+  parser_->header_limit(static_cast<std::uint32_t>(ctx_.transport.header_limit));
+  stream_.expires_after(ctx_.transport.idle_timeout);
+  http::async_read_header(
+      stream_, buffer_, *parser_,
+      [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_header(ec); });
+}
+
+void Session::on_header(beast::error_code ec) {
+  if (state_ == State::closed) return;
+  if (ec) {
+    if (ec == http::error::body_limit) {
+      return fail_early(http::status::payload_too_large,
+                        "the request body is larger than this server's limit of " +
+                            std::to_string(ctx_.transport.body_limit) + " bytes");
+    }
+    if (ec == http::error::header_limit) {
+      return fail_early(http::status::request_header_fields_too_large,
+                        "the request header is larger than " +
+                            std::to_string(ctx_.transport.header_limit) + " bytes");
+    }
+    if (closed_by_peer(ec)) return close();
+    return fail_early(http::status::bad_request, "malformed HTTP request: " + ec.message());
+  }
+  state_ = State::reading_body;
+  started_ = Clock::now();
+  ctx_.metrics.request_started();
+  counted_ = true;
+  stream_.expires_after(ctx_.transport.request_timeout);
+  const auto& header = parser_->get();
+  if (auto denied = ctx_.handler.check_header(header)) {
+    denied->keep_alive(false);  // the body stays unread
+    return send(std::move(*denied));
+  }
+  if (beast::iequals(header[http::field::expect], "100-continue")) {
+    continue_ = std::make_shared<http::response<http::empty_body>>(http::status::continue_,
+                                                                   header.version());
+    return http::async_write(stream_, *continue_,
+                             [self = shared_from_this()](beast::error_code wec, std::size_t) {
+                               if (wec) return self->close();
+                               self->read_body();
+                             });
+  }
+  read_body();
+}
+
+void Session::read_body() {
+  http::async_read(
+      stream_, buffer_, *parser_,
+      [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_body(ec); });
+}
+
+void Session::on_body(beast::error_code ec) {
+  if (state_ == State::closed) return;
+  if (ec) {
+    if (ec == http::error::body_limit) {
+      return fail_early(http::status::payload_too_large,
+                        "the request body is larger than this server's limit of " +
+                            std::to_string(ctx_.transport.body_limit) + " bytes");
+    }
+    if (closed_by_peer(ec)) return close();  // stalled (timeout) or gone mid-body
+    return fail_early(http::status::bad_request, "malformed HTTP request body: " + ec.message());
+  }
+  dispatch();
+}
+
+void Session::dispatch() {
+  Routed routed = ctx_.handler.route(parser_->release());
+  if (routed.response) return send(std::move(*routed.response));
+  state_ = State::computing;
+  stream_.expires_never();  // the job has its own budget (timeout_ms)
+  auto self = shared_from_this();
+  auto guard = net::make_work_guard(ctx_.ioc);  // keeps run() alive until the answer is posted
+  const bool queued = ctx_.pool.try_submit([self, job = routed.job, guard]() mutable {
+    Response res = job();
+    net::post(self->stream_.get_executor(),
+              [self, res = std::move(res)]() mutable { self->send(std::move(res)); });
+    guard.reset();
+  });
+  if (!queued) send(ctx_.handler.busy(routed, ctx_.pool.capacity()));
+}
+
+void Session::send(Response response) {
+  if (state_ == State::closed) return finish_request();
+  state_ = State::writing;
+  if (stopping_) response.keep_alive(false);
+  response_ = std::make_shared<Response>(std::move(response));
+  stream_.expires_after(ctx_.transport.request_timeout);
+  const bool close_after = response_->need_eof();
+  http::async_write(stream_, *response_,
+                    [self = shared_from_this(), close_after](beast::error_code ec, std::size_t) {
+                      self->on_write(ec, close_after);
+                    });
+}
+
+void Session::on_write(beast::error_code ec, bool close_after) {
+  const int status = static_cast<int>(response_->result_int());
+  const double seconds = std::chrono::duration<double>(Clock::now() - started_).count();
+  ctx_.metrics.record_request(status, counted_ ? seconds : 0.0);
+  finish_request();
+  response_.reset();
+  if (ec) return close();
+  if (close_after || stopping_) return linger();
+  do_read();
+}
+
+void Session::fail_early(http::status status, const std::string& detail) {
+  if (!counted_) {
+    started_ = Clock::now();
+    ctx_.metrics.request_started();
+    counted_ = true;
+  }
+  const unsigned version = parser_ && parser_->is_header_done() ? parser_->get().version() : 11;
+  const std::string target =
+      parser_ && parser_->is_header_done() ? std::string(parser_->get().target()) : "";
+  send(problem_response(status, detail, target.substr(0, target.find('?')), version, false));
+}
+
+void Session::linger() {
+  // Half-close, then read and drop what the client still sends (the rest of a refused
+  // body) for a short while, so that it reads our response instead of a reset.
+  beast::error_code ec;
+  stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+  if (ec) return close();
+  state_ = State::writing;
+  stream_.expires_after(
+      std::min<std::chrono::milliseconds>(ctx_.transport.request_timeout, std::chrono::seconds(2)));
+  drain();
+}
+
+void Session::drain() {
+  stream_.async_read_some(net::buffer(drain_),
+                          [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                            if (ec) return self->close();
+                            self->drain();
+                          });
+}
+
+void Session::finish_request() {
+  if (!counted_) return;
+  counted_ = false;
+  ctx_.metrics.request_finished();
+}
+
+void Session::close() {
+  if (state_ == State::closed) return;
+  finish_request();
+  state_ = State::closed;
+  beast::error_code ec;
+  stream_.socket().shutdown(tcp::socket::shutdown_both, ec);
+  stream_.close();
+}
+
+}  // namespace adit::server

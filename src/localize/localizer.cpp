@@ -1,0 +1,237 @@
+#include "adit/localize/localizer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "adit/localize/grid_pose.hpp"
+#include "adit/localize/localizer_config.hpp"
+#include "adit/map/package.hpp"
+#include "map_region.hpp"
+#include "scan_preparation.hpp"
+
+namespace adit::localize {
+
+using registration::Points;
+
+struct Localizer::Impl {
+  std::shared_ptr<const map::MapPackage> map;
+  LocalizerConfig config;
+  registration::Normals normals;  // copied once: the algorithms take std::vector
+  registration::FeatureIndex features;
+  OccupancyGrid occupancy;
+
+  Impl(std::shared_ptr<const map::MapPackage> m, const LocalizerConfig& c)
+      : map(std::move(m)),
+        config(c),
+        normals(map->normals().begin(), map->normals().end()),
+        features(registration::Features(map->features()), {}, c.feature_index),
+        occupancy(map->point_index().points(), c.verification.free_space.voxel) {}
+};
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+// Takes the map's build parameters when the package records them, so query features
+// are computed at the map's scales.
+void adopt_build_parameters(const map::MapPackage& map, LocalizerConfig& c) {
+  const auto header = nlohmann::json::parse(map.header_json(), nullptr, false);
+  if (header.is_discarded() || !header.contains("build")) return;
+  const auto& b = header["build"];
+  auto get = [&b](const char* section, const char* key, auto& value) {
+    if (b.contains(section) && b[section].contains(key) && b[section][key].is_number())
+      value = b[section][key].get<std::decay_t<decltype(value)>>();
+  };
+  get("downsample", "voxel_size", c.coarse.voxel_size);
+  get("normals", "radius", c.coarse_normals.radius);
+  get("normals", "max_neighbors", c.coarse_normals.max_neighbors);
+  get("fpfh", "radius", c.fpfh.radius);
+  get("fpfh", "max_neighbors", c.fpfh.max_neighbors);
+}
+
+double tilt_deg(const Eigen::Isometry3d& T) {
+  const double c = std::clamp((T.linear() * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0);
+  return std::acos(c) * 180.0 / M_PI;
+}
+
+bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double t, double r_deg) {
+  const double dt = (a.translation() - b.translation()).norm();
+  const double dr = Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle() * 180 / M_PI;
+  return dt < t && dr < r_deg;
+}
+
+struct Refined {
+  Hypothesis h;
+  registration::IcpResult icp;
+};
+
+}  // namespace
+
+Localizer::Localizer(std::shared_ptr<const map::MapPackage> map)
+    : Localizer(std::move(map), LocalizerConfig{}) {}
+
+Localizer::Localizer(std::shared_ptr<const map::MapPackage> map, const LocalizerConfig& config) {
+  if (!map) throw std::invalid_argument("Localizer needs a map package");
+  LocalizerConfig c = config;
+  adopt_build_parameters(*map, c);
+  impl_ = std::make_unique<Impl>(std::move(map), c);
+}
+
+Localizer::~Localizer() = default;
+Localizer::Localizer(Localizer&&) noexcept = default;
+Localizer& Localizer::operator=(Localizer&&) noexcept = default;
+
+const map::MapPackage& Localizer::map() const { return *impl_->map; }
+
+LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory& trajectory,
+                                       const LocalizeOptions& options) const {
+  const auto start = Clock::now();
+  const LocalizerConfig& cfg = impl_->config;
+  const map::MapPackage& map = *impl_->map;
+  LocalizationResult r;
+  r.map_version = map.version_hex();
+  auto stage = [&r, t = Clock::now()](const char* name) mutable {
+    r.timing.push_back({name, ms_since(t)});
+    t = Clock::now();
+  };
+  auto out_of_time = [&] { return ms_since(start) > options.timeout_ms; };
+  auto finish = [&](Reason reason, std::string detail) {
+    r.localized = false;
+    r.reason = reason;
+    r.detail = std::move(detail);
+    r.total_ms = ms_since(start);
+    return r;
+  };
+
+  if (scan.size() < static_cast<std::size_t>(cfg.min_points))
+    throw UnusableInput("the scan has " + std::to_string(scan.size()) +
+                        " usable points; at least " + std::to_string(cfg.min_points) +
+                        " are needed");
+  const MapRegion region = make_region(map, options, scan, trajectory);
+
+  // 1. Query features.
+  const detail::PreparedScan q = detail::prepare_scan(scan, trajectory, cfg);
+  stage("features");
+  if (q.features.num_invalid == static_cast<int>(q.coarse.size()) || q.fine.size() < 20)
+    throw UnusableInput("the scan has no surface structure to register (all " +
+                        std::to_string(q.coarse.size()) + " voxels lack a normal)");
+
+  // 2. Correspondences in feature space, restricted to the prior region.
+  registration::Correspondences matches =
+      impl_->features.match(q.features.features, q.features.valid, cfg.matching);
+  const auto& map_points = map.point_index().points();
+  if (region.restricted)
+    std::erase_if(matches, [&](const registration::Correspondence& c) {
+      return !region.contains(map_points[static_cast<std::size_t>(c.target)]);
+    });
+  stage("matching");
+  if (out_of_time()) return finish(Reason::timeout, "timed out after feature matching");
+
+  // 3. RANSAC: distinct coarse hypotheses.
+  registration::RansacConfig rc = cfg.ransac;
+  rc.model = options.gravity_aligned ? registration::RansacModel::gravity_4dof
+                                     : registration::RansacModel::rigid_6dof;
+  rc.seed = options.seed;
+  rc.num_hypotheses = std::max(rc.num_hypotheses, options.max_hypotheses);
+  const auto coarse = registration::ransac(q.coarse, map.point_index(), matches, rc);
+  stage("ransac");
+  if (out_of_time()) return finish(Reason::timeout, "timed out after RANSAC");
+
+  // 4. ICP on each, coarse to fine; merge those that converge together; verify the rest.
+  std::vector<Refined> refined;
+  for (const auto& h : coarse.hypotheses) {
+    registration::IcpConfig ic = cfg.icp;
+    ic.max_correspondence_distance = cfg.icp_coarse_distance;
+    auto a = registration::align_icp(q.coarse, map.point_index(), impl_->normals,
+                                     h.T_target_source, ic);
+    ic.max_correspondence_distance = cfg.icp_fine_distance;
+    auto b = registration::align_icp(q.fine, map.point_index(), impl_->normals,
+                                     a.T_target_source, ic);
+    const bool duplicate = std::any_of(refined.begin(), refined.end(), [&](const Refined& o) {
+      return same_pose(o.icp.T_target_source, b.T_target_source, cfg.merge_translation,
+                       cfg.merge_rotation_deg);
+    });
+    if (duplicate) continue;
+    Refined x;
+    x.icp = std::move(b);
+    refined.push_back(std::move(x));
+    if (out_of_time()) break;
+  }
+  stage("icp");
+  for (auto& x : refined) {
+    const Verification v =
+        verify_hypothesis(q.fine, q.fine_normals, q.origins, x.icp.T_target_source,
+                          map.point_index(), impl_->normals, impl_->occupancy, cfg.verification);
+    x.h.T_map_scan = x.icp.T_target_source;
+    x.h.score = v.score;
+    x.h.fitness = v.support;
+    x.h.inlier_rmse_m = v.rmse;
+    x.h.inliers = v.supported;
+    x.h.free_space_violation = v.violation;
+  }
+  std::stable_sort(refined.begin(), refined.end(),
+                   [](const Refined& a, const Refined& b) { return a.h.score > b.h.score; });
+  stage("verification");
+
+  if (options.gravity_aligned && !refined.empty() &&
+      tilt_deg(refined.front().icp.T_target_source) > cfg.max_gravity_tilt_deg)
+    throw UnusableInput(
+        "gravity_aligned was claimed, but the best fit tilts the scan by " +
+        std::to_string(tilt_deg(refined.front().icp.T_target_source)) +
+        " deg: the scan's z axis is not up; send it without gravity_aligned");
+
+  // 5. Verdict.
+  VerdictInput vin;
+  for (const auto& x : refined) vin.hypotheses.push_back(x.h);
+  if (!refined.empty()) {
+    vin.information = refined.front().icp.information;
+    vin.sigma = std::max(refined.front().icp.inlier_rmse, 0.01);
+  }
+  vin.points_per_cell = q.points_per_cell;
+  vin.tolerance_m = options.tolerance_m;
+  vin.tolerance_deg = options.tolerance_deg;
+  const Verdict verdict = decide(vin, cfg.verdict);
+  r.localized = verdict.localized;
+  r.reason = verdict.reason;
+  r.detail = verdict.detail;
+  r.ambiguity_ratio = verdict.ambiguity_ratio;
+
+  // Poses are of the scan's own frame: undo the offset frame (p_offset = p_scan - origin).
+  Eigen::Isometry3d T_offset_scan = Eigen::Isometry3d::Identity();
+  T_offset_scan.translation() = -scan.origin;
+  const int keep = std::min<int>(options.max_hypotheses, static_cast<int>(refined.size()));
+  for (int i = 0; i < keep; ++i) {
+    Hypothesis h = refined[static_cast<std::size_t>(i)].h;
+    h.T_map_scan = h.T_map_scan * T_offset_scan;
+    r.hypotheses.push_back(h);
+  }
+  if (!refined.empty()) {
+    const auto& best = refined.front();
+    r.T_map_scan = best.icp.T_target_source * T_offset_scan;
+    r.pose_grid = to_grid_pose(r.T_map_scan, map.origin(), map.crs());
+    r.quality.inlier_rmse_m = best.h.inlier_rmse_m;
+    r.quality.fitness = best.h.fitness;
+    r.quality.inliers = best.h.inliers;
+    r.quality.covariance = verdict.covariance;
+    r.quality.degenerate_directions = verdict.degenerate_directions;
+    for (const auto& p : trajectory.poses) {
+      TimedPose tp;
+      tp.t = p.t;
+      tp.T_map_sensor = r.T_map_scan * p.T;
+      tp.grid = to_grid_pose(tp.T_map_sensor, map.origin(), map.crs());
+      r.trajectory.push_back(tp);
+    }
+    if (!r.trajectory.empty()) r.latest = r.trajectory.back();
+  }
+  stage("verdict");
+  r.total_ms = ms_since(start);
+  return r;
+}
+
+}  // namespace adit::localize

@@ -1,0 +1,68 @@
+#include "scan_preparation.hpp"
+
+#include <cmath>
+#include <set>
+#include <tuple>
+
+namespace adit::localize::detail {
+namespace {
+
+using registration::Normals;
+using registration::Points;
+
+// Keeps the points (and their normals) whose normal is valid.
+void drop_invalid(Points& points, Normals& normals) {
+  Points p;
+  Normals n;
+  p.reserve(points.size());
+  n.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (normals[i].allFinite()) {
+      p.push_back(points[i]);
+      n.push_back(normals[i]);
+    }
+  points.swap(p);
+  normals.swap(n);
+}
+
+Normals oriented_normals(const Points& points, const registration::NormalConfig& nc,
+                         const RayOrigins& origins, const registration::InteriorConfig& ic) {
+  const auto estimate = registration::estimate_normals(points, nc);
+  if (origins.positions.empty())
+    return registration::orient_toward_interior(points, estimate.normals, ic);
+  registration::Viewpoints vp;
+  vp.positions = origins.positions;
+  return registration::orient_toward_viewpoints(points, estimate.normals, vp);
+}
+
+double points_per_cell(const Points& points, double edge) {
+  std::set<std::tuple<int, int, int>> cells;
+  for (const auto& p : points)
+    cells.emplace(static_cast<int>(std::floor(p.x() / edge)),
+                  static_cast<int>(std::floor(p.y() / edge)),
+                  static_cast<int>(std::floor(p.z() / edge)));
+  return cells.empty() ? 1.0 : static_cast<double>(points.size()) / cells.size();
+}
+
+}  // namespace
+
+PreparedScan prepare_scan(const PointCloud& scan, const Trajectory& trajectory,
+                          const LocalizerConfig& config) {
+  PreparedScan s;
+  for (const auto& pose : trajectory.poses)
+    s.origins.positions.push_back((pose.T.translation() - scan.origin).cast<float>());
+  s.orientation = s.origins.positions.empty() ? "interior" : "trajectory";
+
+  s.coarse = registration::downsample(scan.points, config.coarse).points;
+  s.fine = registration::downsample(scan.points, config.fine).points;
+  s.coarse_normals = oriented_normals(s.coarse, config.coarse_normals, s.origins, config.interior);
+  s.fine_normals = oriented_normals(s.fine, config.fine_normals, s.origins, config.interior);
+  drop_invalid(s.fine, s.fine_normals);
+  // The coarse cloud keeps every point (RANSAC validates against all of them); FPFH marks
+  // points without a normal invalid, and matching skips them.
+  s.features = registration::compute_fpfh(s.coarse, s.coarse_normals, config.fpfh);
+  s.points_per_cell = points_per_cell(s.fine, config.verdict.correlation_length);
+  return s;
+}
+
+}  // namespace adit::localize::detail

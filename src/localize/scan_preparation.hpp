@@ -1,0 +1,25 @@
+#pragma once
+// The query side of localization: a scan (+ trajectory) cut to a coarse cloud with
+// oriented normals and FPFH, and a fine cloud with oriented normals, in the scan's
+// offset frame (its float offsets from its origin).
+
+#include "adit/cloud.hpp"
+#include "adit/localize/free_space.hpp"
+#include "adit/localize/localizer_config.hpp"
+#include "adit/trajectory.hpp"
+
+namespace adit::localize::detail {
+
+struct PreparedScan {
+  registration::Points coarse, fine;
+  registration::Normals coarse_normals, fine_normals;
+  registration::FpfhResult features;  ///< of the coarse cloud
+  RayOrigins origins;                 ///< trajectory positions (offset frame); may be empty
+  std::string orientation;            ///< "trajectory" or "interior"
+  double points_per_cell = 1;         ///< fine points per correlation cell
+};
+
+PreparedScan prepare_scan(const PointCloud& scan, const Trajectory& trajectory,
+                          const LocalizerConfig& config);
+
+}  // namespace adit::localize::detail

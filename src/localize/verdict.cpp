@@ -1,0 +1,85 @@
+#include "adit/localize/verdict.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <cstdio>
+
+namespace adit::localize {
+namespace {
+
+std::string format(const char* fmt, double a, double b = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, fmt, a, b);
+  return buf;
+}
+
+// Largest 1σ of a 3×3 covariance block and its direction.
+double largest_sigma(const Eigen::Matrix3d& block, Eigen::Vector3d& direction) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(block);
+  direction = es.eigenvectors().col(2);
+  return std::sqrt(std::max(0.0, es.eigenvalues()(2)));
+}
+
+std::string direction_name(const Eigen::Vector3d& d, const char* kind) {
+  char buf[96];
+  const Eigen::Vector3d u = d.x() < 0 || (d.x() == 0 && d.y() < 0) ? Eigen::Vector3d(-d) : d;
+  std::snprintf(buf, sizeof buf, "%s along (%.2f, %.2f, %.2f)", kind, u.x(), u.y(), u.z());
+  return buf;
+}
+
+}  // namespace
+
+Verdict decide(const VerdictInput& in, const VerdictConfig& config) {
+  Verdict v;
+  if (in.hypotheses.empty()) {
+    v.reason = Reason::no_overlap;
+    v.detail = "no pose hypothesis survived registration: the scan matches nothing in the map";
+    return v;
+  }
+  const double best = in.hypotheses[0].score;
+  const double second = in.hypotheses.size() > 1 ? in.hypotheses[1].score : 0.0;
+  v.ambiguity_ratio = best > 0 ? second / best : 0.0;
+
+  const double inflation = std::max(1.0, in.points_per_cell);
+  v.covariance = in.information.covariance(in.sigma) * inflation;
+  Eigen::Vector3d t_dir, r_dir;
+  const double sigma_t = largest_sigma(v.covariance.topLeftCorner<3, 3>(), t_dir);
+  const double sigma_r_deg =
+      largest_sigma(v.covariance.bottomRightCorner<3, 3>(), r_dir) * 180.0 / M_PI;
+  for (const int i : in.information.weak_directions)
+    v.degenerate_directions.emplace_back(
+        pose_axis_name(in.information.dominant_axis(i)));
+  const bool weak_t = sigma_t > in.tolerance_m, weak_r = sigma_r_deg > in.tolerance_deg;
+  if (weak_t) v.degenerate_directions.push_back(direction_name(t_dir, "translation"));
+  if (weak_r) v.degenerate_directions.push_back(direction_name(r_dir, "rotation"));
+
+  if (best < config.min_score) {
+    v.reason = Reason::no_overlap;
+    v.detail = format(
+        "best hypothesis supports only %.0f%% of the scan (needs %.0f%%): the scan does not "
+        "overlap the map, or not enough to tell",
+        100 * best, 100 * config.min_score);
+  } else if (v.ambiguity_ratio >= config.ambiguity_ratio) {
+    v.reason = Reason::ambiguous;
+    v.detail = format(
+        "two distinct poses fit almost equally well (second/best score %.2f, threshold %.2f): "
+        "the drift looks alike there; send a longer scan or a prior",
+        v.ambiguity_ratio, config.ambiguity_ratio);
+  } else if (weak_t || weak_r) {
+    v.reason = Reason::degenerate;
+    v.detail = weak_t ? format("the position is unconstrained along one direction (1 sigma "
+                               "%.2f m > tolerance %.2f m): a featureless stretch",
+                               sigma_t, in.tolerance_m)
+                      : format("the orientation is poorly constrained (1 sigma %.2f deg > "
+                               "tolerance %.2f deg)",
+                               sigma_r_deg, in.tolerance_deg);
+  } else {
+    v.localized = true;
+    v.detail = format("localized: %.0f%% of the scan supported, next distinct pose scores %.2f "
+                      "of the best",
+                      100 * best, v.ambiguity_ratio);
+  }
+  return v;
+}
+
+}  // namespace adit::localize

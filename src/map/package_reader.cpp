@@ -1,0 +1,220 @@
+#include <octomap/OcTree.h>
+#include <cstdio>
+#include <istream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <streambuf>
+
+#include "adit/io/mapped_file.hpp"
+#include "package_format.hpp"
+#include "zones_json.hpp"
+
+namespace adit::map {
+
+namespace {
+
+// An istream over bytes already in memory (the mapping), without copying them.
+class SpanBuffer : public std::streambuf {
+ public:
+  explicit SpanBuffer(std::span<const std::byte> bytes) {
+    char* p = const_cast<char*>(reinterpret_cast<const char*>(bytes.data()));
+    setg(p, p, p + bytes.size());
+  }
+};
+
+}  // namespace
+
+struct MapPackage::Impl {
+  std::filesystem::path path;
+  io::MappedFile file;
+  detail::Layout layout;
+  std::string json_text;
+  std::optional<geo::Crs> crs;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  std::vector<Zone> zones;
+  std::vector<SectionInfo> sections;
+  std::span<const Eigen::Vector3f> points, normals, viewpoints;
+  const float* fpfh = nullptr;
+  std::span<const std::byte> occupancy;
+  std::unique_ptr<octomap::OcTree> octree;
+  std::optional<registration::PointIndex> index;
+
+  explicit Impl(const std::filesystem::path& p) : path(p), file(p) {}
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw PackageError(path.string() + ": " + what);
+  }
+
+  const detail::SectionEntry* find(std::string_view name) const {
+    for (const auto& s : layout.sections)
+      if (detail::section_name(s) == name) return &s;
+    return nullptr;
+  }
+
+  const detail::SectionEntry& require(std::string_view name, detail::DType type,
+                                      std::uint32_t components) const {
+    const auto* s = find(name);
+    if (!s) fail("has no '" + std::string(name) + "' section");
+    if (s->dtype != static_cast<std::uint32_t>(type) || s->components != components)
+      fail("section '" + std::string(name) + "' has the wrong element type or components");
+    return *s;
+  }
+
+  template <typename T>
+  std::span<const T> view(const detail::SectionEntry& s) const {
+    const std::byte* base = file.bytes().data() + s.offset;
+    return {reinterpret_cast<const T*>(base), static_cast<std::size_t>(s.count)};
+  }
+
+  void parse_json() {
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(json_text);
+      if (!j.is_object()) fail("JSON header is not an object");
+      if (j.value("format", "") != "adit-map")
+        fail("JSON header does not name the adit-map format");
+      const auto& o = j.at("origin");
+      if (!o.is_array() || o.size() != 3) fail("JSON header: origin must be [E, N, H]");
+      for (int a = 0; a < 3; ++a) origin[a] = o.at(a).get<double>();
+      if (!origin.allFinite()) fail("JSON header: origin is not finite");
+      crs = geo::Crs::parse(j.at("crs").at("code").get<std::string>());
+      zones = detail::zones_from_json(j.value("zones", nlohmann::json::array()));
+      if (j.at("counts").at("points").get<std::uint64_t>() != points.size())
+        fail("JSON header's point count disagrees with the points section");
+    } catch (const nlohmann::json::exception& e) {
+      fail(std::string("JSON header is malformed: ") + e.what());
+    } catch (const geo::CrsError& e) {
+      fail(std::string("JSON header: ") + e.what());
+    } catch (const ZoneError& e) {
+      fail(std::string("JSON header: zones: ") + e.what());
+    }
+  }
+
+  void load_octree() {
+    if (occupancy.empty()) return;
+    SpanBuffer buf(occupancy);
+    std::istream in(&buf);
+    auto tree = std::make_unique<octomap::OcTree>(0.1);
+    if (!tree->readBinary(in)) fail("occupancy section is not an OctoMap binary stream");
+    octree = std::move(tree);
+  }
+};
+
+MapPackage::MapPackage(const std::filesystem::path& path, const LoadOptions& options)
+    : impl_(std::make_unique<Impl>(path)) {
+  Impl& m = *impl_;
+  m.layout = detail::parse_layout(m.file.bytes(), path.string(), nullptr);
+  m.json_text.assign(reinterpret_cast<const char*>(m.layout.json.data()), m.layout.json.size());
+  using detail::DType;
+  const auto& pts = m.require("points", DType::f32, 3);
+  const auto& nrm = m.require("normals", DType::f32, 3);
+  const auto& fp = m.require("fpfh", DType::f32, registration::kFpfhBins);
+  if (nrm.count != pts.count || fp.count != pts.count)
+    m.fail("sections disagree on the number of points (points " + std::to_string(pts.count) +
+           ", normals " + std::to_string(nrm.count) + ", fpfh " + std::to_string(fp.count) + ")");
+  m.points = m.view<Eigen::Vector3f>(pts);
+  m.normals = m.view<Eigen::Vector3f>(nrm);
+  m.fpfh = reinterpret_cast<const float*>(m.file.bytes().data() + fp.offset);
+  if (const auto* v = m.find("viewpoints")) {
+    if (v->dtype != static_cast<std::uint32_t>(DType::f32) || v->components != 3)
+      m.fail("section 'viewpoints' has the wrong element type");
+    m.viewpoints = m.view<Eigen::Vector3f>(*v);
+  }
+  if (const auto* o = m.find("occupancy")) m.occupancy = m.file.bytes().subspan(o->offset, o->size);
+  for (const auto& s : m.layout.sections)
+    m.sections.push_back({detail::section_name(s), std::string(detail::dtype_name(s.dtype)),
+                          s.components, s.count, s.offset, s.size, s.crc});
+  m.parse_json();
+  if (options.load_occupancy) m.load_octree();
+  if (options.build_point_index && !m.points.empty())
+    m.index.emplace(registration::Points(m.points.begin(), m.points.end()));
+}
+
+MapPackage::~MapPackage() = default;
+MapPackage::MapPackage(MapPackage&&) noexcept = default;
+MapPackage& MapPackage::operator=(MapPackage&&) noexcept = default;
+
+const std::filesystem::path& MapPackage::path() const {
+  return impl_->path;
+}
+std::uint32_t MapPackage::format_version() const {
+  return impl_->layout.header.version;
+}
+std::uint32_t MapPackage::version_id() const {
+  return impl_->layout.footer.file_crc;
+}
+std::string MapPackage::version_hex() const {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%08x", version_id());
+  return buf;
+}
+std::uint64_t MapPackage::file_size() const {
+  return impl_->file.size();
+}
+const geo::Crs& MapPackage::crs() const {
+  return *impl_->crs;
+}
+const Eigen::Vector3d& MapPackage::origin() const {
+  return impl_->origin;
+}
+std::size_t MapPackage::size() const {
+  return impl_->points.size();
+}
+std::span<const Eigen::Vector3f> MapPackage::points() const {
+  return impl_->points;
+}
+std::span<const Eigen::Vector3f> MapPackage::normals() const {
+  return impl_->normals;
+}
+Eigen::Map<const registration::Features> MapPackage::features() const {
+  return {impl_->fpfh, registration::kFpfhBins, static_cast<Eigen::Index>(size())};
+}
+std::span<const Eigen::Vector3f> MapPackage::viewpoints() const {
+  return impl_->viewpoints;
+}
+std::span<const std::byte> MapPackage::occupancy_blob() const {
+  return impl_->occupancy;
+}
+bool MapPackage::has_occupancy() const {
+  return impl_->octree != nullptr;
+}
+double MapPackage::occupancy_resolution() const {
+  return impl_->octree ? impl_->octree->getResolution() : 0.0;
+}
+
+Occupancy MapPackage::occupancy_at(const Eigen::Vector3f& p) const {
+  if (!impl_->octree || !p.allFinite()) return Occupancy::unknown;
+  const octomap::OcTreeNode* node = impl_->octree->search(p.x(), p.y(), p.z());
+  if (!node) return Occupancy::unknown;
+  return impl_->octree->isNodeOccupied(node) ? Occupancy::occupied : Occupancy::free;
+}
+
+const std::vector<Zone>& MapPackage::zones() const {
+  return impl_->zones;
+}
+const Zone* MapPackage::zone(std::string_view name) const {
+  for (const auto& z : impl_->zones)
+    if (z.name == name) return &z;
+  return nullptr;
+}
+
+const registration::PointIndex& MapPackage::point_index() const {
+  if (!impl_->index) throw std::logic_error("map package loaded without its point index");
+  return *impl_->index;
+}
+
+const std::string& MapPackage::header_json() const {
+  return impl_->json_text;
+}
+const std::vector<SectionInfo>& MapPackage::sections() const {
+  return impl_->sections;
+}
+
+std::vector<ChecksumCheck> verify_package(const std::filesystem::path& path) {
+  const io::MappedFile file(path);
+  std::vector<ChecksumCheck> checks;
+  detail::parse_layout(file.bytes(), path.string(), &checks);
+  return checks;
+}
+
+}  // namespace adit::map

@@ -1,0 +1,14 @@
+# Registration engine: downsampling, normals, FPFH, feature matching (first half) and
+# RANSAC, ICP, the global pipeline (second half). Public headers see Eigen only; PCL and
+# FLANN stay private to a few .cpp files.
+
+# PCL's optional pcl_2d -> VTK dependency would put all of VTK into PCL_LIBRARIES (and
+# fails to configure without MPI for C): keep VTK out.
+set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
+find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search features filters)
+find_package(flann REQUIRED NO_MODULE)  # Debian libflann-dev; its headers need lz4
+
+adit_component(registration
+  PUBLIC_LIBS adit_io Eigen3::Eigen
+  PRIVATE_LIBS ${PCL_LIBRARIES} flann::flann_cpp lz4)
+target_include_directories(adit_registration SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

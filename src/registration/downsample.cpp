@@ -1,0 +1,151 @@
+#include "adit/registration/downsample.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "adit/registration/point_index.hpp"
+
+namespace adit::registration {
+namespace {
+
+constexpr int kKeyBits = 21;  // per axis; cell coordinates in [0, 2^21)
+constexpr std::int64_t kMaxCells = std::int64_t{1} << kKeyBits;
+
+struct Grid {
+  Eigen::Vector3d origin;  // corner of cell (0, 0, 0)
+  double edge = 0.0;
+  std::int64_t max_coord = kMaxCells - 1;  // clamp (octree: 2^L - 1)
+};
+
+Grid voxel_grid(const Points& points, double voxel) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (const auto& p : points) {
+    lo = lo.cwiseMin(p.cast<double>());
+    hi = hi.cwiseMax(p.cast<double>());
+  }
+  Grid grid;
+  grid.edge = voxel;
+  grid.origin = (lo / voxel).array().floor().matrix() * voxel;
+  const Eigen::Vector3d span = ((hi - grid.origin) / voxel).array().floor();
+  if (span.maxCoeff() >= static_cast<double>(kMaxCells)) {
+    throw std::invalid_argument(
+        "downsample: cloud extent / voxel_size exceeds 2^21 cells per axis");
+  }
+  return grid;
+}
+
+Grid octree_grid(const Points& points, int level, double expand) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (const auto& p : points) {
+    lo = lo.cwiseMin(p.cast<double>());
+    hi = hi.cwiseMax(p.cast<double>());
+  }
+  const Eigen::Vector3d centre = 0.5 * (lo + hi);
+  const double extent = (hi - lo).maxCoeff();
+  Grid grid;
+  grid.origin = centre.array() - 0.5 * extent;
+  const double cube = extent > 0.0 ? extent * (1.0 + expand) : 1.0;
+  grid.edge = cube / static_cast<double>(std::int64_t{1} << level);
+  grid.max_coord = (std::int64_t{1} << level) - 1;
+  return grid;
+}
+
+void require_finite(const Points& points) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite()) {
+      throw std::invalid_argument("downsample: point " + std::to_string(i) + " is not finite");
+    }
+  }
+}
+
+struct Entry {
+  std::uint64_t key;
+  double distance;  // squared, to the cell centre
+  int index;
+};
+
+}  // namespace
+
+std::vector<int> non_isolated_indices(const Points& points, const IsolatedPointConfig& config) {
+  if (!(config.radius > 0.f) || config.min_neighbors < 0) {
+    throw std::invalid_argument("isolated-point removal: radius must be > 0, min_neighbors >= 0");
+  }
+  std::vector<int> kept;
+  if (points.empty()) return kept;
+  const PointIndex index(points);
+  kept.reserve(points.size());
+  std::vector<Neighbor> found;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    // The point finds itself, so min_neighbors others need min_neighbors + 1 results.
+    index.radius(points[i], config.radius, found, config.min_neighbors + 1);
+    if (static_cast<int>(found.size()) > config.min_neighbors) kept.push_back(static_cast<int>(i));
+  }
+  return kept;
+}
+
+DownsampleResult downsample(const Points& points, const DownsampleConfig& config) {
+  require_finite(points);
+  if (config.mode == CellMode::voxel && !(config.voxel_size > 0.f)) {
+    throw std::invalid_argument("downsample: voxel_size must be > 0");
+  }
+  if (config.mode == CellMode::octree && (config.octree_level < 0 || config.octree_level > 20)) {
+    throw std::invalid_argument("downsample: octree_level must be in 0..20, got " +
+                                std::to_string(config.octree_level));
+  }
+  if (!(config.cube_expand >= 0.0)) {
+    throw std::invalid_argument("downsample: cube_expand must be >= 0");
+  }
+
+  DownsampleResult result;
+  std::vector<int> candidates;
+  if (config.isolated.enabled) {
+    candidates = non_isolated_indices(points, config.isolated);
+  } else {
+    candidates.resize(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) candidates[i] = static_cast<int>(i);
+  }
+  result.num_isolated = static_cast<int>(points.size() - candidates.size());
+  if (candidates.empty()) return result;
+
+  Points kept_points;
+  kept_points.reserve(candidates.size());
+  for (int i : candidates) kept_points.push_back(points[i]);
+  const Grid grid = config.mode == CellMode::voxel
+                        ? voxel_grid(kept_points, config.voxel_size)
+                        : octree_grid(kept_points, config.octree_level, config.cube_expand);
+  result.cell_size = grid.edge;
+  result.grid_origin = grid.origin;
+
+  std::vector<Entry> entries;
+  entries.reserve(candidates.size());
+  for (int i : candidates) {
+    const Eigen::Vector3d rel = (points[i].cast<double>() - grid.origin) / grid.edge;
+    std::uint64_t key = 0;
+    Eigen::Vector3d centre;
+    for (int d = 0; d < 3; ++d) {
+      const auto c = std::clamp(static_cast<std::int64_t>(std::floor(rel[d])), std::int64_t{0},
+                                grid.max_coord);
+      key = (key << kKeyBits) | static_cast<std::uint64_t>(c);
+      centre[d] = static_cast<double>(c) + 0.5;
+    }
+    entries.push_back({key, (rel - centre).squaredNorm(), i});
+  }
+  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+    if (a.key != b.key) return a.key < b.key;
+    if (a.distance != b.distance) return a.distance < b.distance;
+    return a.index < b.index;
+  });
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    if (i > 0 && entries[i].key == entries[i - 1].key) continue;
+    result.indices.push_back(entries[i].index);
+    result.points.push_back(points[entries[i].index]);
+  }
+  return result;
+}
+
+}  // namespace adit::registration

@@ -1,0 +1,151 @@
+#include "adit/registration/global_registration.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace adit::registration {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// `kept` maps the downsampled points to the raw ones (for per-point viewpoints).
+Normals oriented(const Points& points, const Normals& normals, const std::vector<int>& kept,
+                 const Viewpoints& views, const InteriorConfig& interior) {
+  if (views.positions.empty()) return orient_toward_interior(points, normals, interior);
+  if (views.point_viewpoint.empty()) return orient_toward_viewpoints(points, normals, views);
+  Viewpoints mapped;
+  mapped.positions = views.positions;
+  mapped.point_viewpoint.reserve(kept.size());
+  for (int i : kept) {
+    if (i < 0 || static_cast<std::size_t>(i) >= views.point_viewpoint.size())
+      throw std::invalid_argument("prepare_cloud: point_viewpoint does not cover the points");
+    mapped.point_viewpoint.push_back(views.point_viewpoint[static_cast<std::size_t>(i)]);
+  }
+  return orient_toward_viewpoints(points, normals, mapped);
+}
+
+}  // namespace
+
+PreparedCloud prepare_cloud(const Points& points, const Viewpoints& viewpoints,
+                            bool build_feature_index, const GlobalRegistrationConfig& config) {
+  if (points.empty()) throw std::invalid_argument("prepare_cloud: cloud is empty");
+  PreparedCloud out;
+  const auto t_all = Clock::now();
+
+  auto t0 = Clock::now();
+  const DownsampleResult feat = downsample(points, config.feature_downsample);
+  const DownsampleResult fine = downsample(points, config.icp_downsample);
+  out.times.downsample = seconds_since(t0);
+  if (feat.points.size() < 3 || fine.points.size() < 3)
+    throw std::invalid_argument("prepare_cloud: fewer than 3 points left after downsampling");
+
+  t0 = Clock::now();
+  out.feature_points = feat.points;
+  const NormalEstimate fn = estimate_normals(out.feature_points, config.feature_normals);
+  out.feature_normals =
+      oriented(out.feature_points, fn.normals, feat.indices, viewpoints, config.interior);
+  const NormalEstimate in = estimate_normals(fine.points, config.icp_normals);
+  const Normals icp_n =
+      oriented(fine.points, in.normals, fine.indices, viewpoints, config.interior);
+  for (std::size_t i = 0; i < fine.points.size(); ++i) {
+    if (!in.valid[i] || !icp_n[i].allFinite()) continue;
+    out.icp_points.push_back(fine.points[i]);
+    out.icp_normals.push_back(icp_n[i]);
+  }
+  out.times.normals = seconds_since(t0);
+  if (out.icp_points.size() < 3)
+    throw std::invalid_argument("prepare_cloud: fewer than 3 points with valid normals");
+
+  t0 = Clock::now();
+  FpfhConfig fc = config.fpfh;
+  fc.threads = std::max(fc.threads, config.num_threads);
+  out.fpfh = compute_fpfh(out.feature_points, out.feature_normals, fc);
+  out.times.fpfh = seconds_since(t0);
+
+  t0 = Clock::now();
+  out.feature_point_index = std::make_unique<PointIndex>(out.feature_points);
+  out.icp_point_index = std::make_unique<PointIndex>(out.icp_points);
+  if (build_feature_index)
+    out.feature_index =
+        std::make_unique<FeatureIndex>(out.fpfh.features, out.fpfh.valid, config.feature_index);
+  out.times.feature_index = seconds_since(t0);
+  out.times.total = seconds_since(t_all);
+  return out;
+}
+
+GlobalRegistrationResult register_prepared(const PreparedCloud& source, const PreparedCloud& target,
+                                           const GlobalRegistrationConfig& config) {
+  if (!target.feature_index || !target.feature_point_index || !target.icp_point_index)
+    throw std::invalid_argument("register_prepared: target was prepared without its indices");
+  GlobalRegistrationResult out;
+  const auto t_all = Clock::now();
+
+  auto t0 = Clock::now();
+  MatchConfig mc = config.match;
+  mc.threads = std::max(mc.threads, config.num_threads);
+  const Correspondences corr =
+      target.feature_index->match(source.fpfh.features, source.fpfh.valid, mc);
+  out.correspondences = corr.size();
+  out.times.matching = seconds_since(t0);
+
+  t0 = Clock::now();
+  RansacConfig rc = config.ransac;
+  rc.num_threads = std::max(rc.num_threads, config.num_threads);
+  rc.num_hypotheses = std::max(rc.num_hypotheses, config.refine_hypotheses);
+  const RansacResult rr = ransac(source.feature_points, *target.feature_point_index, corr, rc);
+  out.ransac = rr.stats;
+  out.times.ransac = seconds_since(t0);
+
+  t0 = Clock::now();
+  IcpConfig ic = config.icp;
+  ic.num_threads = std::max(ic.num_threads, config.num_threads);
+  const int n = std::min<int>(config.refine_hypotheses, static_cast<int>(rr.hypotheses.size()));
+  for (int i = 0; i < n; ++i) {
+    RegistrationCandidate c;
+    c.coarse = rr.hypotheses[static_cast<std::size_t>(i)];
+    c.refined = align_icp(source.icp_points, *target.icp_point_index, target.icp_normals,
+                          c.coarse.T_target_source, ic);
+    out.candidates.push_back(std::move(c));
+  }
+  std::stable_sort(out.candidates.begin(), out.candidates.end(), [](const auto& a, const auto& b) {
+    if (a.refined.fitness != b.refined.fitness) return a.refined.fitness > b.refined.fitness;
+    return a.refined.inlier_rmse < b.refined.inlier_rmse;
+  });
+  // Hypotheses that ICP took to the same pose count once.
+  std::vector<RegistrationCandidate> unique;
+  for (auto& c : out.candidates) {
+    const bool dup = std::any_of(unique.begin(), unique.end(), [&](const auto& u) {
+      return !distinct(u.refined.T_target_source, c.refined.T_target_source, rc);
+    });
+    if (!dup) unique.push_back(std::move(c));
+  }
+  out.candidates = std::move(unique);
+  if (out.candidates.size() > 1 && out.candidates[0].refined.fitness > 0)
+    out.ambiguity_ratio = out.candidates[1].refined.fitness / out.candidates[0].refined.fitness;
+  out.times.icp = seconds_since(t0);
+  out.times.total = seconds_since(t_all);
+  return out;
+}
+
+GlobalRegistrationResult register_global(const Points& source, const Viewpoints& source_views,
+                                         const Points& target, const Viewpoints& target_views,
+                                         const GlobalRegistrationConfig& config) {
+  const auto t_all = Clock::now();
+  const PreparedCloud t = prepare_cloud(target, target_views, true, config);
+  const PreparedCloud s = prepare_cloud(source, source_views, false, config);
+  GlobalRegistrationResult out = register_prepared(s, t, config);
+  out.times.downsample = s.times.downsample + t.times.downsample;
+  out.times.normals = s.times.normals + t.times.normals;
+  out.times.fpfh = s.times.fpfh + t.times.fpfh;
+  out.times.feature_index = s.times.feature_index + t.times.feature_index;
+  out.times.total = seconds_since(t_all);
+  return out;
+}
+
+}  // namespace adit::registration

@@ -1,0 +1,190 @@
+#include "adit/registration/icp.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "parallel.hpp"
+
+namespace adit::registration {
+namespace {
+
+constexpr int kChunk = 2048;  // points per reduction chunk (fixed: results independent of threads)
+constexpr std::size_t kMinInliers = 6;
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+double kernel_weight(RobustKernel kernel, double k, double r) {
+  const double a = std::abs(r);
+  switch (kernel) {
+    case RobustKernel::none:
+      return 1.0;
+    case RobustKernel::huber:
+      return a <= k ? 1.0 : k / a;
+    case RobustKernel::cauchy:
+      return 1.0 / (1.0 + (r / k) * (r / k));
+    case RobustKernel::tukey: {
+      if (a >= k) return 0.0;
+      const double u = 1.0 - (r / k) * (r / k);
+      return u * u;
+    }
+  }
+  return 1.0;
+}
+
+struct Accum {
+  Matrix6d H = Matrix6d::Zero();  // weighted, for the step
+  Vector6d g = Vector6d::Zero();
+  Matrix6d info = Matrix6d::Zero();  // unweighted point-to-plane (or point-to-point) J^T J
+  double sq = 0.0;                   // sum of squared Euclidean NN distances of inliers
+  Eigen::Vector3d sum_rp = Eigen::Vector3d::Zero();    // sum of R p over inliers
+  Eigen::Matrix3d sum_rprp = Eigen::Matrix3d::Zero();  // sum of (R p)(R p)^T
+  std::size_t n = 0;
+  void add(const Accum& o) {
+    H += o.H;
+    g += o.g;
+    info += o.info;
+    sq += o.sq;
+    sum_rp += o.sum_rp;
+    sum_rprp += o.sum_rprp;
+    n += o.n;
+  }
+};
+
+Accum evaluate(const Points& source, const PointIndex& target, const Normals& normals,
+               const Eigen::Isometry3d& T, const IcpConfig& cfg) {
+  const int n = static_cast<int>(source.size());
+  const int chunks = (n + kChunk - 1) / kChunk;
+  std::vector<Accum> parts(static_cast<std::size_t>(chunks));
+  const Eigen::Matrix3d R = T.linear();
+  const Eigen::Vector3d t = T.translation();
+  const float max_d = static_cast<float>(cfg.max_correspondence_distance);
+  const bool plane = cfg.method == IcpMethod::point_to_plane;
+  const bool have_normals = !normals.empty();
+  detail::parallel_chunks(chunks, cfg.num_threads, [&](int c) {
+    Accum& acc = parts[static_cast<std::size_t>(c)];
+    const int end = std::min(n, (c + 1) * kChunk);
+    for (int i = c * kChunk; i < end; ++i) {
+      const Eigen::Vector3d rp = R * source[static_cast<std::size_t>(i)].cast<double>();
+      const Eigen::Vector3d p = rp + t;
+      const Neighbor nb = target.nearest(p.cast<float>(), max_d);
+      if (!nb.found()) continue;
+      const Eigen::Vector3d q = target.points()[static_cast<std::size_t>(nb.index)].cast<double>();
+      const Eigen::Vector3d d = p - q;
+      acc.sq += d.squaredNorm();
+      acc.sum_rp += rp;
+      acc.sum_rprp.noalias() += rp * rp.transpose();
+      ++acc.n;
+      if (have_normals) {
+        const Eigen::Vector3d nq = normals[static_cast<std::size_t>(nb.index)].cast<double>();
+        Vector6d J;
+        J << nq, rp.cross(nq);
+        acc.info.noalias() += J * J.transpose();
+        if (plane) {
+          const double r = nq.dot(d);
+          const double w = kernel_weight(cfg.kernel, cfg.kernel_scale, r);
+          acc.H.noalias() += w * J * J.transpose();
+          acc.g.noalias() += w * r * J;
+        }
+      }
+      if (!plane || !have_normals) {
+        Eigen::Matrix<double, 3, 6> J;
+        J << Eigen::Matrix3d::Identity(), -skew(rp);
+        const Matrix6d JtJ = J.transpose() * J;
+        if (!have_normals) acc.info += JtJ;
+        if (!plane) {
+          const double w = kernel_weight(cfg.kernel, cfg.kernel_scale, d.norm());
+          acc.H += w * JtJ;
+          acc.g.noalias() += w * J.transpose() * d;
+        }
+      }
+    }
+  });
+  Accum total;
+  for (const auto& p : parts) total.add(p);
+  return total;
+}
+
+void validate(const Points& source, const PointIndex& target, const Normals& normals,
+              const IcpConfig& cfg) {
+  if (source.empty()) throw std::invalid_argument("align_icp: source is empty");
+  if (!normals.empty() && normals.size() != target.size())
+    throw std::invalid_argument("align_icp: target normals (" + std::to_string(normals.size()) +
+                                ") do not match target points (" + std::to_string(target.size()) +
+                                ")");
+  if (cfg.method == IcpMethod::point_to_plane && normals.empty())
+    throw std::invalid_argument("align_icp: point_to_plane needs target normals");
+  if (!(cfg.max_correspondence_distance > 0.0) || !std::isfinite(cfg.max_correspondence_distance))
+    throw std::invalid_argument("align_icp: max_correspondence_distance must be positive");
+  if (cfg.max_iterations < 0) throw std::invalid_argument("align_icp: max_iterations < 0");
+  if (!(cfg.relative_rmse >= 0.0)) throw std::invalid_argument("align_icp: relative_rmse < 0");
+  if (cfg.kernel != RobustKernel::none && !(cfg.kernel_scale > 0.0))
+    throw std::invalid_argument("align_icp: kernel_scale must be positive");
+  for (std::size_t i = 0; i < source.size(); ++i)
+    if (!source[i].allFinite())
+      throw std::invalid_argument("align_icp: source point " + std::to_string(i) +
+                                  " is not finite");
+}
+
+void fill(IcpResult& out, const Accum& a, std::size_t source_size, const IcpConfig& cfg) {
+  out.num_inliers = a.n;
+  out.fitness = static_cast<double>(a.n) / static_cast<double>(source_size);
+  out.inlier_rmse = a.n > 0 ? std::sqrt(a.sq / static_cast<double>(a.n)) : 0.0;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
+  if (a.n > 0) {
+    c = a.sum_rp / static_cast<double>(a.n);
+    spread = a.sum_rprp / static_cast<double>(a.n) - c * c.transpose();
+  }
+  out.information = make_information(a.info, a.n, c, spread, cfg.information);
+}
+
+}  // namespace
+
+IcpResult align_icp(const Points& source, const PointIndex& target, const Normals& target_normals,
+                    const Eigen::Isometry3d& T_init, const IcpConfig& config) {
+  validate(source, target, target_normals, config);
+  IcpResult out;
+  Eigen::Isometry3d T = T_init;
+  Accum cur = evaluate(source, target, target_normals, T, config);
+  for (int it = 0; it < config.max_iterations && cur.n >= kMinInliers; ++it) {
+    // A tiny Levenberg term keeps steps bounded along unconstrained directions (a drift's axis).
+    Matrix6d H = cur.H;
+    H.diagonal().array() += 1e-9 * std::max(H.trace(), 1e-12);
+    const Vector6d delta = -H.ldlt().solve(cur.g);
+    if (!delta.allFinite()) break;
+    const Eigen::Vector3d w = delta.tail<3>();
+    const double angle = w.norm();
+    Eigen::Isometry3d next = Eigen::Isometry3d::Identity();
+    const Eigen::Matrix3d dR = angle > 0 ? Eigen::AngleAxisd(angle, w / angle).toRotationMatrix()
+                                         : Eigen::Matrix3d::Identity();
+    next.linear() = dR * T.linear();
+    next.translation() = T.translation() + delta.head<3>();
+    Accum nxt = evaluate(source, target, target_normals, next, config);
+    if (nxt.n < kMinInliers) break;
+    T = next;
+    ++out.iterations;
+    const double rmse0 = std::sqrt(cur.sq / static_cast<double>(cur.n));
+    const double rmse1 = std::sqrt(nxt.sq / static_cast<double>(nxt.n));
+    const double d_rmse = std::abs(rmse1 - rmse0) / std::max(rmse0, 1e-12);
+    const double d_fit = std::abs(static_cast<double>(nxt.n) - static_cast<double>(cur.n)) /
+                         static_cast<double>(source.size());
+    cur = std::move(nxt);
+    if ((d_rmse < config.relative_rmse && d_fit < config.relative_rmse) ||
+        (delta.head<3>().norm() < 1e-9 && angle < 1e-10)) {
+      out.converged = true;
+      break;
+    }
+  }
+  out.T_target_source = T;
+  fill(out, cur, source.size(), config);
+  return out;
+}
+
+}  // namespace adit::registration

@@ -1,0 +1,355 @@
+#include "adit/registration/ransac.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "parallel.hpp"
+
+namespace adit::registration {
+namespace {
+
+constexpr int kBlock = 256;         // samples per RNG stream
+constexpr int kBlocksPerRound = 8;  // blocks merged before the stopping rule is re-evaluated
+constexpr int kCandidatesPerBlock = 16;
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+struct Candidate {
+  Eigen::Isometry3d T;
+  int inliers = 0;
+  long long order = 0;  // global sample number: a deterministic tie-break
+};
+
+struct BlockOut {
+  std::vector<Candidate> candidates;  // best by inliers, at most kCandidatesPerBlock
+  int best_inliers = 0;
+  long long degenerate = 0, edge = 0, few = 0;
+};
+
+struct Problem {
+  Eigen::Matrix3Xf src, dst;  // correspondence endpoints, column per correspondence
+  int n = 0;
+};
+
+bool fit_4dof(const int* idx, int k, const Problem& P, Eigen::Isometry3d& T) {
+  Eigen::Vector3d ms = Eigen::Vector3d::Zero(), mt = Eigen::Vector3d::Zero();
+  for (int i = 0; i < k; ++i) {
+    ms += P.src.col(idx[i]).cast<double>();
+    mt += P.dst.col(idx[i]).cast<double>();
+  }
+  ms /= k, mt /= k;
+  double sdot = 0, scross = 0, spread = 0;
+  for (int i = 0; i < k; ++i) {
+    const Eigen::Vector2d a = (P.src.col(idx[i]).cast<double>() - ms).head<2>();
+    const Eigen::Vector2d b = (P.dst.col(idx[i]).cast<double>() - mt).head<2>();
+    sdot += a.dot(b);
+    scross += a.x() * b.y() - a.y() * b.x();
+    spread += a.squaredNorm();
+  }
+  if (spread < 1e-4) return false;  // horizontal spread under 1 cm: yaw undefined
+  const double yaw = std::atan2(scross, sdot);
+  T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = mt - T.linear() * ms;
+  return true;
+}
+
+bool fit_6dof(const int* idx, int k, const Problem& P, Eigen::Isometry3d& T) {
+  Eigen::Matrix3Xd s(3, k), t(3, k);
+  for (int i = 0; i < k; ++i) {
+    s.col(i) = P.src.col(idx[i]).cast<double>();
+    t.col(i) = P.dst.col(idx[i]).cast<double>();
+  }
+  // Collinear (or coincident) samples leave a rotation about their line free.
+  const Eigen::Matrix3Xd sc = s.colwise() - s.rowwise().mean();
+  const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::Matrix3Xd>(sc).singularValues();
+  if (sv(1) < 1e-2) return false;
+  const Eigen::Matrix4d M = Eigen::umeyama(s, t, false);
+  if (!M.allFinite()) return false;
+  T.matrix() = M;
+  return true;
+}
+
+int count_inliers(const Problem& P, const Eigen::Isometry3d& T, float d2) {
+  const Eigen::Matrix3f R = T.linear().cast<float>();
+  const Eigen::Vector3f t = T.translation().cast<float>();
+  int count = 0;
+  for (int i = 0; i < P.n; ++i) count += ((R * P.src.col(i) + t) - P.dst.col(i)).squaredNorm() < d2;
+  return count;
+}
+
+void run_block(long long block, int samples, const Problem& P, const RansacConfig& cfg,
+               int threshold, BlockOut& out) {
+  std::mt19937_64 rng(splitmix64(cfg.seed ^ splitmix64(static_cast<std::uint64_t>(block))));
+  std::uniform_int_distribution<int> pick(0, P.n - 1);
+  const int k = cfg.model == RansacModel::gravity_4dof ? 2 : cfg.sample_size;
+  const float d2 = static_cast<float>(cfg.inlier_distance * cfg.inlier_distance);
+  const double eps = cfg.edge_length_ratio;
+  std::array<int, 4> idx{};
+  for (int it = 0; it < samples; ++it) {
+    bool repeated = false;
+    for (int i = 0; i < k; ++i) {
+      idx[i] = pick(rng);
+      for (int j = 0; j < i; ++j) repeated |= idx[j] == idx[i];
+    }
+    if (repeated) {
+      ++out.degenerate;
+      continue;
+    }
+    bool edges_ok = true;
+    for (int i = 0; i < k && edges_ok; ++i) {
+      for (int j = i + 1; j < k; ++j) {
+        const float ls = (P.src.col(idx[i]) - P.src.col(idx[j])).norm();
+        const float lt = (P.dst.col(idx[i]) - P.dst.col(idx[j])).norm();
+        const float hi = std::max(ls, lt);
+        if (!(hi > 0.f) || std::min(ls, lt) < eps * hi) {
+          edges_ok = false;
+          break;
+        }
+      }
+    }
+    if (!edges_ok) {
+      ++out.edge;
+      continue;
+    }
+    Eigen::Isometry3d T;
+    const bool ok = cfg.model == RansacModel::gravity_4dof ? fit_4dof(idx.data(), k, P, T)
+                                                           : fit_6dof(idx.data(), k, P, T);
+    if (!ok) {
+      ++out.degenerate;
+      continue;
+    }
+    const int inl = count_inliers(P, T, d2);
+    out.best_inliers = std::max(out.best_inliers, inl);
+    if (inl < threshold) {
+      ++out.few;
+      continue;
+    }
+    const long long order = block * kBlock + it;
+    auto& c = out.candidates;
+    if (static_cast<int>(c.size()) < kCandidatesPerBlock) {
+      c.push_back({T, inl, order});
+    } else {
+      auto worst = std::min_element(c.begin(), c.end(), [](const auto& a, const auto& b) {
+        return a.inliers < b.inliers || (a.inliers == b.inliers && a.order > b.order);
+      });
+      if (inl > worst->inliers) *worst = {T, inl, order};
+    }
+  }
+}
+
+// Local optimisation of a hypothesis that passed the cheap checks: refit on its
+// correspondence inliers, twice, at the inlier distance and then at half of it.
+Eigen::Isometry3d refine(const Problem& P, const Eigen::Isometry3d& T0, const RansacConfig& cfg) {
+  Eigen::Isometry3d T = T0;
+  std::vector<int> in;
+  for (const double d : {cfg.inlier_distance, 0.5 * cfg.inlier_distance}) {
+    const Eigen::Matrix3f R = T.linear().cast<float>();
+    const Eigen::Vector3f t = T.translation().cast<float>();
+    const float d2 = static_cast<float>(d * d);
+    in.clear();
+    for (int i = 0; i < P.n; ++i)
+      if (((R * P.src.col(i) + t) - P.dst.col(i)).squaredNorm() < d2) in.push_back(i);
+    const int k = static_cast<int>(in.size());
+    Eigen::Isometry3d next;
+    const bool ok = cfg.model == RansacModel::gravity_4dof
+                        ? fit_4dof(in.data(), k, P, next)
+                        : k >= 3 && fit_6dof(in.data(), k, P, next);
+    if (!ok || k < 3) break;
+    T = next;
+  }
+  return T;
+}
+
+void validate(const Points& source, const PointIndex& target, double d, Hypothesis& h) {
+  const Eigen::Matrix3f R = h.T_target_source.linear().cast<float>();
+  const Eigen::Vector3f t = h.T_target_source.translation().cast<float>();
+  const float df = static_cast<float>(d);
+  std::size_t in = 0;
+  double sq = 0;
+  for (const auto& p : source) {
+    const Neighbor nb = target.nearest(R * p + t, df);
+    if (!nb.found()) continue;
+    ++in;
+    sq += nb.squared_distance;
+  }
+  h.fitness = static_cast<double>(in) / static_cast<double>(source.size());
+  h.rmse = in > 0 ? std::sqrt(sq / static_cast<double>(in)) : 0.0;
+}
+
+bool better(const Hypothesis& a, const Hypothesis& b) {
+  if (a.fitness != b.fitness) return a.fitness > b.fitness;
+  if (a.rmse != b.rmse) return a.rmse < b.rmse;
+  return a.correspondence_inliers > b.correspondence_inliers;
+}
+
+// Keeps `kept` sorted best first and pairwise distinct, at most K long.
+void insert_distinct(std::vector<Hypothesis>& kept, const Hypothesis& h, const RansacConfig& cfg) {
+  for (auto& k : kept) {
+    if (!distinct(k.T_target_source, h.T_target_source, cfg)) {
+      if (better(h, k)) k = h;
+      std::stable_sort(kept.begin(), kept.end(), better);
+      // A replacement may now sit close to another kept one: keep the better of those.
+      for (std::size_t i = 0; i < kept.size(); ++i)
+        for (std::size_t j = kept.size(); j-- > i + 1;)
+          if (!distinct(kept[i].T_target_source, kept[j].T_target_source, cfg))
+            kept.erase(kept.begin() + static_cast<std::ptrdiff_t>(j));
+      return;
+    }
+  }
+  kept.push_back(h);
+  std::stable_sort(kept.begin(), kept.end(), better);
+  if (static_cast<int>(kept.size()) > cfg.num_hypotheses) kept.resize(cfg.num_hypotheses);
+}
+
+long long required_iterations(double w, int n, double p, long long cap) {
+  if (w <= 0.0) return cap;
+  if (w >= 1.0) return 1;
+  const double denom = std::log(1.0 - std::pow(w, n));
+  if (!(denom < 0.0)) return cap;
+  const double N = std::ceil(std::log(1.0 - p) / denom);
+  return N >= static_cast<double>(cap) ? cap : std::max(1LL, static_cast<long long>(N));
+}
+
+void check(const Points& source, const PointIndex& target, const Correspondences& corr,
+           const RansacConfig& cfg) {
+  if (cfg.model == RansacModel::rigid_6dof && (cfg.sample_size < 3 || cfg.sample_size > 4))
+    throw std::invalid_argument("ransac: sample_size must be 3 or 4");
+  if (!(cfg.edge_length_ratio >= 0.0 && cfg.edge_length_ratio <= 1.0))
+    throw std::invalid_argument("ransac: edge_length_ratio must be in [0, 1]");
+  if (!(cfg.inlier_distance > 0.0) || !(cfg.validation_distance > 0.0))
+    throw std::invalid_argument("ransac: inlier and validation distances must be positive");
+  if (!(cfg.confidence > 0.0 && cfg.confidence < 1.0))
+    throw std::invalid_argument("ransac: confidence must be in (0, 1)");
+  if (cfg.max_iterations < 1 || cfg.max_validations < 1 || cfg.num_hypotheses < 1)
+    throw std::invalid_argument("ransac: max_iterations, max_validations, num_hypotheses >= 1");
+  if (!(cfg.distinct_translation >= 0.0) || !(cfg.distinct_rotation_deg >= 0.0))
+    throw std::invalid_argument("ransac: distinctness thresholds must be >= 0");
+  if (source.empty()) throw std::invalid_argument("ransac: source is empty");
+  const auto ns = static_cast<int>(source.size());
+  const auto nt = static_cast<int>(target.size());
+  for (std::size_t i = 0; i < corr.size(); ++i) {
+    if (corr[i].source < 0 || corr[i].source >= ns || corr[i].target < 0 || corr[i].target >= nt)
+      throw std::invalid_argument("ransac: correspondence " + std::to_string(i) +
+                                  " indexes outside the clouds");
+  }
+  for (std::size_t i = 0; i < source.size(); ++i)
+    if (!source[i].allFinite())
+      throw std::invalid_argument("ransac: source point " + std::to_string(i) + " is not finite");
+}
+
+}  // namespace
+
+bool distinct(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, const RansacConfig& cfg) {
+  const Eigen::Isometry3d d = a.inverse() * b;
+  const double angle = Eigen::AngleAxisd(d.linear()).angle() * 180.0 / std::numbers::pi;
+  return (a.translation() - b.translation()).norm() > cfg.distinct_translation ||
+         angle > cfg.distinct_rotation_deg;
+}
+
+RansacResult ransac(const Points& source, const PointIndex& target,
+                    const Correspondences& correspondences, const RansacConfig& config) {
+  check(source, target, correspondences, config);
+  RansacResult result;
+  const int k = config.model == RansacModel::gravity_4dof ? 2 : config.sample_size;
+  Problem P;
+  P.n = static_cast<int>(correspondences.size());
+  if (P.n < k) return result;
+  P.src.resize(3, P.n);
+  P.dst.resize(3, P.n);
+  for (int i = 0; i < P.n; ++i) {
+    P.src.col(i) = source[static_cast<std::size_t>(correspondences[i].source)];
+    P.dst.col(i) = target.points()[static_cast<std::size_t>(correspondences[i].target)];
+  }
+  if (!P.src.allFinite() || !P.dst.allFinite())
+    throw std::invalid_argument("ransac: correspondence endpoints are not finite");
+
+  std::vector<Hypothesis> kept;
+  std::vector<Eigen::Isometry3d> validated;
+  int best_inliers = 0;
+  long long needed = config.max_iterations;
+  long long block = 0;
+  RansacStats& st = result.stats;
+  while (st.iterations < needed && st.validations < config.max_validations) {
+    // One round: blocks drawn independently, merged in block order.
+    std::vector<BlockOut> outs;
+    std::vector<int> sizes;
+    long long planned = st.iterations;
+    while (static_cast<int>(sizes.size()) < kBlocksPerRound && planned < needed) {
+      sizes.push_back(static_cast<int>(std::min<long long>(kBlock, needed - planned)));
+      planned += sizes.back();
+    }
+    outs.resize(sizes.size());
+    const int threshold = std::max(
+        config.min_inliers, static_cast<int>(std::ceil(config.candidate_ratio * best_inliers)));
+    detail::parallel_chunks(static_cast<int>(sizes.size()), config.num_threads, [&](int b) {
+      run_block(block + b, sizes[static_cast<std::size_t>(b)], P, config, threshold,
+                outs[static_cast<std::size_t>(b)]);
+    });
+    block += static_cast<long long>(sizes.size());
+    st.iterations = planned;
+    std::vector<Candidate> cands;
+    for (const auto& o : outs) {
+      st.rejected_degenerate += o.degenerate;
+      st.rejected_edge_length += o.edge;
+      st.rejected_inliers += o.few;
+      best_inliers = std::max(best_inliers, o.best_inliers);
+      cands.insert(cands.end(), o.candidates.begin(), o.candidates.end());
+    }
+    std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) {
+      return a.inliers > b.inliers || (a.inliers == b.inliers && a.order < b.order);
+    });
+    // Select (sequentially, cheaply), then validate the selection in parallel.
+    const int round_threshold = std::max(
+        config.min_inliers, static_cast<int>(std::ceil(config.candidate_ratio * best_inliers)));
+    std::vector<Hypothesis> chosen;
+    for (const auto& c : cands) {
+      if (c.inliers < round_threshold) {
+        ++st.rejected_inliers;
+        continue;
+      }
+      const bool dup = std::any_of(validated.begin(), validated.end(),
+                                   [&](const auto& v) { return !distinct(v, c.T, config); });
+      if (dup) {
+        ++st.duplicates;
+        continue;
+      }
+      if (st.validations + static_cast<long long>(chosen.size()) >= config.max_validations) break;
+      Hypothesis h;
+      h.T_target_source = c.T;
+      h.correspondence_inliers = c.inliers;
+      h.inlier_ratio = static_cast<double>(c.inliers) / P.n;
+      chosen.push_back(h);
+      validated.push_back(c.T);
+    }
+    detail::parallel_chunks(static_cast<int>(chosen.size()), config.num_threads, [&](int i) {
+      Hypothesis& h = chosen[static_cast<std::size_t>(i)];
+      h.T_target_source = refine(P, h.T_target_source, config);
+      const float d2 = static_cast<float>(config.inlier_distance * config.inlier_distance);
+      h.correspondence_inliers = count_inliers(P, h.T_target_source, d2);
+      h.inlier_ratio = static_cast<double>(h.correspondence_inliers) / P.n;
+      validate(source, target, config.validation_distance, chosen[static_cast<std::size_t>(i)]);
+    });
+    st.validations += static_cast<long long>(chosen.size());
+    for (const auto& h : chosen) insert_distinct(kept, h, config);
+    if (!kept.empty())
+      needed = required_iterations(kept.front().inlier_ratio, k, config.confidence,
+                                   config.max_iterations);
+  }
+  st.required_iterations = needed;
+  result.hypotheses = std::move(kept);
+  return result;
+}
+
+}  // namespace adit::registration

@@ -1,0 +1,71 @@
+#include <gtest/gtest.h>
+
+#include "adit/localize/verdict.hpp"
+
+using namespace adit::localize;
+using adit::registration::make_information;
+using adit::registration::Matrix6d;
+
+namespace {
+
+Hypothesis hyp(double score) {
+  Hypothesis h;
+  h.score = score;
+  return h;
+}
+
+VerdictInput input(std::vector<double> scores, const Matrix6d& H) {
+  VerdictInput in;
+  for (double s : scores) in.hypotheses.push_back(hyp(s));
+  in.information = make_information(H, 5000, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity() * 4.0);
+  in.sigma = 0.03;
+  in.points_per_cell = 10;
+  return in;
+}
+
+Matrix6d well_constrained() { return Matrix6d::Identity() * 2000.0; }
+
+}  // namespace
+
+TEST(Verdict, ClearWinnerIsLocalized) {
+  const auto v = decide(input({0.8, 0.3}, well_constrained()));
+  EXPECT_TRUE(v.localized);
+  EXPECT_EQ(v.reason, Reason::none);
+  EXPECT_NEAR(v.ambiguity_ratio, 0.375, 1e-12);
+  EXPECT_TRUE(v.degenerate_directions.empty());
+  // Covariance: sigma^2 H^-1 inflated by points per cell.
+  EXPECT_NEAR(v.covariance(0, 0), 0.03 * 0.03 / 2000.0 * 10, 1e-12);
+}
+
+TEST(Verdict, CloseSecondIsAmbiguous) {
+  const auto v = decide(input({0.8, 0.75}, well_constrained()));
+  EXPECT_FALSE(v.localized);
+  EXPECT_EQ(v.reason, Reason::ambiguous);
+  EXPECT_NE(v.detail.find("0.94"), std::string::npos) << v.detail;
+}
+
+TEST(Verdict, PoorSupportIsNoOverlap) {
+  const auto v = decide(input({0.1}, well_constrained()));
+  EXPECT_FALSE(v.localized);
+  EXPECT_EQ(v.reason, Reason::no_overlap);
+  EXPECT_EQ(decide(VerdictInput{}).reason, Reason::no_overlap);
+}
+
+TEST(Verdict, UnconstrainedAxisBeyondToleranceIsDegenerate) {
+  Matrix6d H = well_constrained();
+  H(0, 0) = 1e-3;  // x barely constrained: sigma_x = 0.03 * sqrt(10 / 1e-3) = 3 m
+  const auto v = decide(input({0.8}, H));
+  EXPECT_FALSE(v.localized);
+  EXPECT_EQ(v.reason, Reason::degenerate);
+  ASSERT_FALSE(v.degenerate_directions.empty());
+  EXPECT_EQ(v.degenerate_directions.front(), "x");
+}
+
+TEST(Verdict, WeakAxisWithinToleranceIsLocalizedAndSaysSo) {
+  Matrix6d H = well_constrained();
+  H(0, 0) = 20.0;  // weak against the others (1%), but sigma_x = 0.03 * sqrt(10/20) = 2 cm
+  const auto v = decide(input({0.8}, H));
+  EXPECT_TRUE(v.localized);
+  ASSERT_FALSE(v.degenerate_directions.empty());
+  EXPECT_EQ(v.degenerate_directions.front(), "x");
+}

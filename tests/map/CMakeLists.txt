@@ -1,0 +1,1 @@
+adit_test_dir(map adit_map)

@@ -1,0 +1,1 @@
+adit_test_dir(registration adit_registration)

@@ -1,0 +1,184 @@
+// The real adit-server binary through real sockets: command line, config file,
+// endpoints, limits, timeouts, malformed clients, the token, and SIGTERM.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "http_client.hpp"
+#include "openapi.hpp"
+#include "run_command.hpp"
+#include "schema_check.hpp"
+#include "server_process.hpp"
+
+using namespace adit::test;
+using namespace std::chrono_literals;
+using nlohmann::json;
+
+namespace {
+
+std::string raw_header(const std::string& target, std::size_t content_length) {
+  return "POST " + target +
+         " HTTP/1.1\r\nHost: t\r\nContent-Type: application/octet-stream\r\nContent-Length: " +
+         std::to_string(content_length) + "\r\n\r\n";
+}
+
+std::filesystem::path temp_file(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("adit-test-" + std::to_string(::getpid()) + "-" + name);
+  std::ofstream(path) << text;
+  return path;
+}
+
+}  // namespace
+
+TEST(ServerBinary, HelpExplainsEveryOption) {
+  const auto r = run_command({server_binary(), "--help"}, 30);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  for (const char* flag :
+       {"--map", "--listen", "--config", "--body-limit-mib", "--io-threads", "--workers", "--queue",
+        "--request-timeout", "--idle-timeout", "--retry-after", "--token", "NAME=FILE", "port 0"}) {
+    EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
+  }
+}
+
+TEST(ServerBinary, BadCommandLinesExit2WithAReason) {
+  const auto listen = run_command({server_binary(), "--listen", "localhost"}, 30);
+  EXPECT_EQ(listen.exit_code, 2);
+  EXPECT_NE(listen.err.find("HOST:PORT"), std::string::npos) << listen.err;
+  const auto map = run_command({server_binary(), "--map", "nofile"}, 30);
+  EXPECT_EQ(map.exit_code, 2);
+  EXPECT_NE(map.err.find("NAME=FILE"), std::string::npos) << map.err;
+  const auto twice = run_command({server_binary(), "--map", "a=x.adm", "--map", "a=y.adm"}, 30);
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_NE(twice.err.find("twice"), std::string::npos) << twice.err;
+  const auto missing = run_command(
+      {server_binary(), "--map", "demo=/nonexistent/demo.adm", "--listen", "127.0.0.1:0"}, 30);
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("/nonexistent/demo.adm"), std::string::npos) << missing.err;
+  const auto timeout = run_command({server_binary(), "--request-timeout", "0"}, 30);
+  EXPECT_EQ(timeout.exit_code, 2);
+  EXPECT_EQ(run_command({server_binary(), "--no-such-flag"}, 30).exit_code, 2);
+  EXPECT_EQ(run_command({server_binary(), "--config", "/nonexistent.ini"}, 30).exit_code, 2);
+}
+
+TEST(ServerBinary, ServesEndpointsAndStopsOnSigterm) {
+  ServerProcess server({});
+  EXPECT_NE(server.port(), 0);
+  const json& doc = adit::server::openapi_document();
+  const auto check = [&](const std::string& target, const std::string& route,
+                         int status) -> HttpReply {
+    const auto r = http_request(server.port(), "GET", target);
+    EXPECT_EQ(r.status, status) << target << ": " << r.body;
+    const std::string type = r.header("content-type");
+    const json schema = response_schema(doc, route, "get", r.status, type);
+    EXPECT_FALSE(schema.is_null()) << route << " " << r.status << " " << type;
+    if (!schema.is_null() && type.find("json") != std::string::npos) {
+      const auto errors = validate(r.json(), schema, doc);
+      EXPECT_TRUE(errors.empty()) << target << ": " << errors.front();
+    }
+    return r;
+  };
+  EXPECT_EQ(check("/healthz", "/healthz", 200).json()["status"], "ok");
+  check("/readyz", "/readyz", 503);  // no map loaded
+  EXPECT_EQ(check("/v1/maps", "/v1/maps", 200).json()["maps"], json::array());
+  const auto served_doc = check("/openapi.json", "/openapi.json", 200).json();
+  EXPECT_EQ(served_doc, doc);
+  const auto unknown = check("/v1/maps/demo", "/v1/maps/{map}", 404);
+  EXPECT_NE(unknown.json()["detail"].get<std::string>().find("demo"), std::string::npos);
+  const auto metrics = check("/metrics", "/metrics", 200);
+  EXPECT_NE(metrics.body.find("adit_http_requests_total{status=\"404\"} 1"), std::string::npos)
+      << metrics.body;
+  EXPECT_NE(metrics.body.find("adit_maps_loaded 0"), std::string::npos);
+  EXPECT_EQ(http_request(server.port(), "POST", "/v1/maps/demo/localize", "1 2 3\n",
+                         "application/octet-stream")
+                .status,
+            404);
+  EXPECT_EQ(http_request(server.port(), "PUT", "/healthz").status, 405);
+  EXPECT_EQ(server.terminate(), 0) << server.output();
+  EXPECT_NE(server.output().find("stopped"), std::string::npos);
+}
+
+TEST(ServerBinary, OversizedTruncatedStalledAndMalformedClients) {
+  ServerProcess server(
+      {"--body-limit-mib", "0.01", "--request-timeout", "1", "--idle-timeout", "2"});
+  const auto port = server.port();
+  {  // oversized: 1 MiB declared, limit 10 KiB
+    RawConnection c(port);
+    c.send(raw_header("/v1/maps/demo/localize", 1 << 20) + std::string(4096, '7'));
+    const auto raw = c.read_all(5000ms);
+    EXPECT_EQ(status_of(raw), 413) << raw;
+    EXPECT_NE(raw.find("10485 bytes"), std::string::npos) << raw;
+  }
+  EXPECT_EQ(http_request(port, "GET", "/healthz").status, 200);
+  {  // truncated: Content-Length larger than what is sent, then close
+    RawConnection c(port);
+    c.send(raw_header("/v1/maps/demo/localize", 5000) + "1 2 3\n4 5 6\n");
+    c.close();
+  }
+  EXPECT_EQ(http_request(port, "GET", "/healthz").status, 200);
+  {  // stalled mid-body: others are answered meanwhile; the stalled one is dropped
+    RawConnection stalled(port);
+    stalled.send(raw_header("/v1/maps/demo/localize", 5000) + "1 2 3\n");
+    EXPECT_EQ(http_request(port, "GET", "/v1/maps").status, 200);
+    EXPECT_TRUE(stalled.closed_by_peer(6000ms));
+  }
+  {  // not HTTP at all
+    RawConnection c(port);
+    c.send("GARBAGE\r\n\r\n");
+    EXPECT_EQ(status_of(c.read_all(5000ms)), 400);
+  }
+  EXPECT_EQ(http_request(port, "GET", "/healthz").status, 200);
+  EXPECT_TRUE(server.running());
+  EXPECT_EQ(server.terminate(), 0) << server.output();
+}
+
+TEST(ServerBinary, TokenFromEnvironmentGuardsEverythingButHealthz) {
+  ServerProcess server({}, 60, {"ADIT_TOKEN=tok-123"});
+  EXPECT_EQ(http_request(server.port(), "GET", "/healthz").status, 200);
+  const auto denied = http_request(server.port(), "GET", "/v1/maps");
+  EXPECT_EQ(denied.status, 401);
+  EXPECT_EQ(denied.header("content-type"), "application/problem+json");
+  EXPECT_EQ(http_request(server.port(), "GET", "/openapi.json").status, 401);
+  EXPECT_EQ(
+      http_request(server.port(), "GET", "/v1/maps", "", "", {{"Authorization", "Bearer tok-123"}})
+          .status,
+      200);
+  EXPECT_EQ(server.terminate(), 0);
+}
+
+TEST(ServerBinary, ConfigFileSetsOptions) {
+  const auto ini = temp_file("server.ini",
+                             "# adit-server configuration\nbody-limit-mib = 0.001\n"
+                             "token = from-config\nworkers = 2\nqueue = 3\n");
+  ServerProcess server({"--config", ini.string()});
+  EXPECT_EQ(http_request(server.port(), "GET", "/v1/maps").status, 401);
+  const auto ok = http_request(server.port(), "GET", "/metrics", "", "",
+                               {{"Authorization", "Bearer from-config"}});
+  EXPECT_EQ(ok.status, 200);
+  EXPECT_NE(ok.body.find("adit_compute_queue_capacity 3"), std::string::npos) << ok.body;
+  RawConnection c(server.port());
+  c.send(raw_header("/v1/maps/demo/localize", 5000) + std::string(100, '1'));
+  EXPECT_EQ(status_of(c.read_all(5000ms)), 413);
+  EXPECT_EQ(server.terminate(), 0);
+  std::filesystem::remove(ini);
+}
+
+TEST(ServerBinary, SigtermFinishesARequestInProgressThenExits0) {
+  ServerProcess server({"--request-timeout", "20"});
+  RawConnection idle(server.port());
+  RawConnection uploading(server.port());
+  const std::string body = "1 2 3\n4 5 6\n";
+  uploading.send(raw_header("/v1/maps/demo/localize", body.size()) + body.substr(0, 6));
+  EXPECT_EQ(http_request(server.port(), "GET", "/healthz").status, 200);  // both accepted
+  server.signal_terminate();
+  EXPECT_TRUE(idle.closed_by_peer(5000ms));  // waiting for a request: closed at once
+  EXPECT_TRUE(server.running());             // the upload in progress holds the exit
+  uploading.send(body.substr(6));
+  const std::string raw = uploading.read_all(5000ms);
+  EXPECT_EQ(status_of(raw), 404) << raw;  // answered in full (the map is unknown)
+  EXPECT_NE(raw.find("Connection: close"), std::string::npos) << raw;
+  EXPECT_EQ(server.terminate(20), 0) << server.output();
+}
