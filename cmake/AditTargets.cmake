@@ -37,15 +37,22 @@ function(adit_component name)
   adit_target_defaults(adit_${name})
 endfunction()
 
-# adit_test_dir(NAME LIBS ...): one GoogleTest binary `test_NAME` from tests/NAME/test_*.cpp.
+# adit_test_dir(NAME LIBS ... [FIXTURES F ...]): one GoogleTest binary `test_NAME` from
+# tests/NAME/test_*.cpp; its tests require the named CTest fixtures.
 function(adit_test_dir name)
+  cmake_parse_arguments(ARG "" "" "FIXTURES" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
   add_executable(test_${name} ${sources})
-  target_link_libraries(test_${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_link_libraries(test_${name} PRIVATE ${ARG_UNPARSED_ARGUMENTS} GTest::gtest GTest::gtest_main
+                                             GTest::gmock)
   target_compile_definitions(test_${name} PRIVATE
     ADIT_SHARED_DATA="${ADIT_SHARED_DATA}"
     ADIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ADIT_BINARY_DIR="${PROJECT_BINARY_DIR}")
   adit_target_defaults(test_${name})
-  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+  set(properties LABELS ${name})
+  if(ARG_FIXTURES)
+    list(APPEND properties FIXTURES_REQUIRED "${ARG_FIXTURES}")
+  endif()
+  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()

@@ -118,7 +118,7 @@ int run_inspect(const InspectOptions& o) {
     std::cout << line;
   }
   std::cout << "  load time   " << fixed(load_s * 1e3, 1)
-            << " ms (checksums, octree, point index)\n";
+            << " ms (checksums, octree, point and FPFH indices)\n";
   if (o.verify) std::cout << "  verified    all " << checks.size() << " checksums match\n";
   return ok;
 }

@@ -19,7 +19,7 @@ add_executable(adit-server main.cpp map_loader.cpp)
 target_link_libraries(adit-server PRIVATE adit_server)
 if(TARGET adit_map AND TARGET adit_localize AND
    EXISTS "${PROJECT_SOURCE_DIR}/src/localize/localizer.cpp")
-  target_link_libraries(adit-server PRIVATE adit_map adit_localize adit)
+  target_link_libraries(adit-server PRIVATE adit_map adit_localize)
   target_compile_definitions(adit-server PRIVATE ADIT_SERVER_HAS_LOCALIZER=1)
 endif()
 adit_target_defaults(adit-server)

@@ -7,12 +7,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
-#include <ctime>
 
 #include "adit/registration/downsample.hpp"
 #include "adit/registration/feature_matching.hpp"
@@ -94,54 +94,77 @@ int main(int argc, char** argv) {
   nlohmann::json out;
   out["quick"] = quick;
   auto& stages = out["stages"];
+  const auto stage = [&](const std::string& name, int reps, const std::function<void()>& fn,
+                         const std::function<nlohmann::json()>& facts) {
+    nlohmann::json entry = timed(reps, fn);
+    entry.update(facts());
+    stages[name] = entry;
+  };
 
   // --- Section: 30 m drift, 50k surface points + 2.5k mist.
   const reg::Points raw = drift(1, 30.f, 50000, 2500);
-  reg::DownsampleResult down;
   std::vector<int> kept;
-  stages["isolated_removal"] = {
-      {"ms", time_ms(repeats, [&] { kept = reg::non_isolated_indices(raw, {}); })},
-      {"points_in", raw.size()},
-      {"points_out", kept.size()}};
-  stages["downsample_voxel_0.5m_with_isolated"] = {
-      {"ms", time_ms(repeats, [&] { down = reg::downsample(raw); })},
-      {"points_in", raw.size()},
-      {"points_out", down.points.size()},
-      {"isolated", down.num_isolated}};
-  reg::DownsampleConfig octree;
+  stage(
+      "isolated_removal_r0.5m_k4", repeats, [&] { kept = reg::non_isolated_indices(raw, {}); },
+      [&] {
+        return nlohmann::json{{"points_in", raw.size()}, {"points_out", kept.size()}};
+      });
+  reg::DownsampleResult down;
+  stage(
+      "downsample_voxel_0.5m_with_isolated", repeats, [&] { down = reg::downsample(raw); },
+      [&] {
+        return nlohmann::json{{"points_in", raw.size()},
+                              {"points_out", down.points.size()},
+                              {"isolated", down.num_isolated}};
+      });
+  reg::DownsampleConfig voxel_only;
+  voxel_only.isolated.enabled = false;
+  reg::DownsampleResult plain;
+  stage(
+      "downsample_voxel_0.5m_no_isolated", repeats,
+      [&] { plain = reg::downsample(raw, voxel_only); },
+      [&] {
+        return nlohmann::json{{"points_out", plain.points.size()}};
+      });
+  reg::DownsampleConfig octree = voxel_only;
   octree.mode = reg::CellMode::octree;
   octree.octree_level = 6;  // 30.3 m cube / 64 = 0.47 m cells
-  octree.isolated.enabled = false;
   reg::DownsampleResult oct;
-  stages["downsample_octree_L6_no_isolated"] = {
-      {"ms", time_ms(repeats, [&] { oct = reg::downsample(raw, octree); })},
-      {"points_out", oct.points.size()},
-      {"cell_m", oct.cell_size}};
+  stage(
+      "downsample_octree_L6_no_isolated", repeats, [&] { oct = reg::downsample(raw, octree); },
+      [&] {
+        return nlohmann::json{{"points_out", oct.points.size()}, {"cell_m", oct.cell_size}};
+      });
 
   const reg::Points& pts = down.points;
   reg::NormalEstimate est;
-  stages["normals_pca_r1m_nn100"] = {
-      {"ms", time_ms(repeats, [&] { est = reg::estimate_normals(pts); })},
-      {"points", pts.size()},
-      {"invalid", est.num_invalid}};
+  stage(
+      "normals_pca_r1m_nn100", repeats, [&] { est = reg::estimate_normals(pts); },
+      [&] {
+        return nlohmann::json{{"points", pts.size()}, {"invalid", est.num_invalid}};
+      });
   reg::Normals normals;
-  stages["orient_interior"] = {
-      {"ms", time_ms(repeats, [&] { normals = reg::orient_toward_interior(pts, est.normals); })}};
+  stage(
+      "orient_interior_r6m_cell2m", repeats,
+      [&] { normals = reg::orient_toward_interior(pts, est.normals); },
+      [] { return nlohmann::json::object(); });
   reg::Viewpoints trajectory;
   for (float x = 0.f; x <= 30.f; x += 0.1f) trajectory.positions.emplace_back(x, 0.f, 1.5f);
   reg::Normals by_pose;
-  stages["orient_viewpoints_301_poses"] = {{"ms", time_ms(repeats, [&] {
-                                              by_pose = reg::orient_toward_viewpoints(
-                                                  pts, est.normals, trajectory);
-                                            })}};
-  reg::FpfhResult fpfh;
+  stage(
+      "orient_viewpoints_nearest_of_301", repeats,
+      [&] { by_pose = reg::orient_toward_viewpoints(pts, est.normals, trajectory); },
+      [] { return nlohmann::json::object(); });
   for (int threads : {1, 2}) {
     reg::FpfhConfig config;
     config.threads = threads;
-    stages["fpfh_r2.5m_nn100_threads" + std::to_string(threads)] = {
-        {"ms", time_ms(repeats, [&] { fpfh = reg::compute_fpfh(pts, normals, config); })},
-        {"points", pts.size()},
-        {"invalid", fpfh.num_invalid}};
+    reg::FpfhResult fpfh;
+    stage(
+        "fpfh_r2.5m_nn100_threads" + std::to_string(threads), repeats,
+        [&] { fpfh = reg::compute_fpfh(pts, normals, config); },
+        [&] {
+          return nlohmann::json{{"points", pts.size()}, {"invalid", fpfh.num_invalid}};
+        });
   }
 
   // --- Feature index over ~1e5 map features (a long drift), queried by a scan's features.
@@ -153,40 +176,63 @@ int main(int argc, char** argv) {
   reg::FeatureIndexConfig exact_config;
   exact_config.search = reg::FeatureSearch::exact;
   std::unique_ptr<reg::FeatureIndex> exact, approx;
-  stages["index_build_exact"] = {{"ms", time_ms(repeats,
-                                                [&] {
-                                                  exact = std::make_unique<reg::FeatureIndex>(
-                                                      map.features, map.valid, exact_config);
-                                                })},
-                                 {"features", map.features.cols()}};
-  stages["index_build_approx_4trees"] = {
-      {"ms",
-       time_ms(repeats,
-               [&] { approx = std::make_unique<reg::FeatureIndex>(map.features, map.valid); })},
-      {"features", map.features.cols()}};
+  stage(
+      "index_build_exact", repeats,
+      [&] { exact = std::make_unique<reg::FeatureIndex>(map.features, map.valid, exact_config); },
+      [&] {
+        return nlohmann::json{{"features", exact->size()}};
+      });
+  stage(
+      "index_build_approx_4trees", repeats,
+      [&] { approx = std::make_unique<reg::FeatureIndex>(map.features, map.valid); },
+      [&] {
+        return nlohmann::json{{"features", approx->size()}};
+      });
+  std::vector<std::uint8_t> blob;
+  stage(
+      "index_serialize_approx", repeats, [&] { blob = approx->serialize(); },
+      [&] {
+        return nlohmann::json{{"bytes", blob.size()}};
+      });
+  stage(
+      "index_restore_approx", repeats,
+      [&] {
+        approx = std::make_unique<reg::FeatureIndex>(
+            reg::FeatureIndex::restore(map.features, map.valid, {}, blob));
+      },
+      [&] {
+        return nlohmann::json{{"features", approx->size()}};
+      });
   reg::FeatureNeighbors truth;
-  stages["knn1_exact"] = {{"ms", time_ms(1, [&] { truth = exact->knn(scan.features, 1); })},
-                          {"queries", scan.features.cols()}};
+  stage(
+      "knn1_exact", 1, [&] { truth = exact->knn(scan.features, 1); },
+      [&] {
+        return nlohmann::json{{"queries", scan.features.cols()}};
+      });
   for (int checks : {32, 128, 512}) {
     for (int threads : {1, 2}) {
       reg::FeatureNeighbors nb;
-      const double ms =
-          time_ms(repeats, [&] { nb = approx->knn(scan.features, 1, checks, threads); });
-      int same = 0;
-      for (Eigen::Index q = 0; q < nb.indices.cols(); ++q)
-        same += nb.indices(0, q) == truth.indices(0, q);
-      stages["knn1_approx_checks" + std::to_string(checks) + "_threads" + std::to_string(threads)] =
-          {{"ms", ms},
-           {"us_per_query", 1000.0 * ms / double(nb.indices.cols())},
-           {"recall_vs_exact", double(same) / double(nb.indices.cols())}};
+      stage(
+          "knn1_approx_checks" + std::to_string(checks) + "_threads" + std::to_string(threads),
+          repeats, [&] { nb = approx->knn(scan.features, 1, checks, threads); },
+          [&] {
+            int same = 0;
+            for (Eigen::Index q = 0; q < nb.indices.cols(); ++q) {
+              same += nb.indices(0, q) == truth.indices(0, q);
+            }
+            return nlohmann::json{{"recall_vs_exact", double(same) / double(nb.indices.cols())}};
+          });
     }
   }
   reg::MatchConfig mutual;
   mutual.mutual = true;
   reg::Correspondences corr;
-  stages["match_mutual_approx"] = {
-      {"ms", time_ms(repeats, [&] { corr = approx->match(scan.features, scan.valid, mutual); })},
-      {"correspondences", corr.size()}};
+  stage(
+      "match_k1_mutual_approx", repeats,
+      [&] { corr = approx->match(scan.features, scan.valid, mutual); },
+      [&] {
+        return nlohmann::json{{"correspondences", corr.size()}};
+      });
 
   std::ofstream file(argv[1]);
   if (!file) {

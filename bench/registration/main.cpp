@@ -128,7 +128,8 @@ int main(int argc, char** argv) {
     c.config.feature_normals.radius = 1.5f;
     c.config.fpfh.radius = 3.0f;
     c.config.icp_downsample.voxel_size = 0.25f;
-    c.config.icp_normals.radius = 0.75f;
+    c.config.icp_normals.radius = 1.5f;
+    c.config.icp_normals.max_neighbors = 50;
     c.config.num_threads = threads;
     cases.push_back(std::move(c));
   } catch (const std::exception& e) {

@@ -16,7 +16,8 @@
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
   const fs::path out_json = argc > 1 ? argv[1] : "bench_sim.json";
-  const fs::path scratch = argc > 2 ? fs::path(argv[2]) : fs::temp_directory_path() / "adit_bench_sim";
+  const fs::path scratch =
+      argc > 2 ? fs::path(argv[2]) : fs::temp_directory_path() / "adit_bench_sim";
   adit::sim::ScenarioConfig c;
   c.preset = "demo";
   c.seed = 1;
@@ -30,15 +31,17 @@ int main(int argc, char** argv) {
   const auto t0 = clock::now();
   try {
     fs::remove_all(scratch);
-    const auto s = adit::sim::generate_scenario(c, scratch, [&](const std::string& name, std::size_t, std::size_t) {
-      const auto now = clock::now();
-      if (name != stage) {
-        if (!stage.empty()) stage_seconds[stage.rfind("section ", 0) == 0 ? "sections" : stage] +=
-            std::chrono::duration<double>(now - stage_start).count();
-        stage = name;
-        stage_start = now;
-      }
-    });
+    const auto s = adit::sim::generate_scenario(
+        c, scratch, [&](const std::string& name, std::size_t, std::size_t) {
+          const auto now = clock::now();
+          if (name != stage) {
+            if (!stage.empty())
+              stage_seconds[stage.rfind("section ", 0) == 0 ? "sections" : stage] +=
+                  std::chrono::duration<double>(now - stage_start).count();
+            stage = name;
+            stage_start = now;
+          }
+        });
     const double total = std::chrono::duration<double>(clock::now() - t0).count();
     stage_seconds[stage.rfind("section ", 0) == 0 ? "sections" : stage] +=
         std::chrono::duration<double>(clock::now() - stage_start).count();

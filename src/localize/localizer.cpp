@@ -118,6 +118,8 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
   // 1. Query features.
   const detail::PreparedScan q = detail::prepare_scan(scan, trajectory, cfg);
   stage("features");
+  r.timing.back().ms = q.ms_fpfh;
+  r.timing.insert(r.timing.end() - 1, {{"downsample", q.ms_downsample}, {"normals", q.ms_normals}});
   if (q.features.num_invalid == static_cast<int>(q.coarse.size()) || q.fine.size() < 20)
     throw UnusableInput("the scan has no surface structure to register (all " +
                         std::to_string(q.coarse.size()) + " voxels lack a normal)");
@@ -143,31 +145,51 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
   stage("ransac");
   if (out_of_time()) return finish(Reason::timeout, "timed out after RANSAC");
 
-  // 4. ICP on each, coarse to fine; merge those that converge together; verify the rest.
-  std::vector<Refined> refined;
-  for (const auto& h : coarse.hypotheses) {
-    registration::IcpConfig ic = cfg.icp;
-    ic.max_correspondence_distance = cfg.icp_coarse_distance;
-    auto a = registration::align_icp(q.coarse, map.point_index(), impl_->normals,
-                                     h.T_target_source, ic);
-    ic.max_correspondence_distance = cfg.icp_fine_distance;
-    auto b = registration::align_icp(q.fine, map.point_index(), impl_->normals,
-                                     a.T_target_source, ic);
-    const bool duplicate = std::any_of(refined.begin(), refined.end(), [&](const Refined& o) {
-      return same_pose(o.icp.T_target_source, b.T_target_source, cfg.merge_translation,
-                       cfg.merge_rotation_deg);
+  // 4. ICP on each, coarse to fine. The coarse stage runs on every hypothesis; those that
+  // converge together merge, the rest are scored cheaply on the coarse cloud, and only the
+  // best few go on to the fine stage and the full verification.
+  auto is_duplicate = [&](const std::vector<Refined>& done, const Eigen::Isometry3d& T) {
+    return std::any_of(done.begin(), done.end(), [&](const Refined& o) {
+      return same_pose(o.icp.T_target_source, T, cfg.merge_translation, cfg.merge_rotation_deg);
     });
-    if (duplicate) continue;
+  };
+  auto verify = [&](const Points& pts, const registration::Normals& nrm, const Refined& x,
+                    const VerificationConfig& vc) {
+    return verify_hypothesis(pts, nrm, q.origins, x.icp.T_target_source, map.point_index(),
+                             impl_->normals, impl_->occupancy, vc);
+  };
+  registration::IcpConfig ic = cfg.icp;
+  ic.max_correspondence_distance = cfg.icp_coarse_distance;
+  std::vector<Refined> candidates;
+  for (const auto& h : coarse.hypotheses) {
     Refined x;
-    x.icp = std::move(b);
+    x.icp = registration::align_icp(q.coarse, map.point_index(), impl_->normals,
+                                    h.T_target_source, ic);
+    if (is_duplicate(candidates, x.icp.T_target_source)) continue;
+    x.h.score = verify(q.coarse, q.coarse_normals, x, cfg.coarse_verification).score;
+    candidates.push_back(std::move(x));
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Refined& a, const Refined& b) { return a.h.score > b.h.score; });
+  stage("icp_coarse");
+  if (out_of_time()) return finish(Reason::timeout, "timed out after coarse ICP");
+
+  ic.max_correspondence_distance = cfg.icp_fine_distance;
+  std::vector<Refined> refined;
+  const double coarse_best = candidates.empty() ? 0.0 : candidates.front().h.score;
+  for (auto& c : candidates) {
+    if (static_cast<int>(refined.size()) >= cfg.max_fine_hypotheses) break;
+    if (c.h.score < cfg.fine_score_ratio * coarse_best) break;
+    Refined x;
+    x.icp = registration::align_icp(q.fine, map.point_index(), impl_->normals,
+                                    c.icp.T_target_source, ic);
+    if (is_duplicate(refined, x.icp.T_target_source)) continue;
     refined.push_back(std::move(x));
     if (out_of_time()) break;
   }
-  stage("icp");
+  stage("icp_fine");
   for (auto& x : refined) {
-    const Verification v =
-        verify_hypothesis(q.fine, q.fine_normals, q.origins, x.icp.T_target_source,
-                          map.point_index(), impl_->normals, impl_->occupancy, cfg.verification);
+    const Verification v = verify(q.fine, q.fine_normals, x, cfg.verification);
     x.h.T_map_scan = x.icp.T_target_source;
     x.h.score = v.score;
     x.h.fitness = v.support;

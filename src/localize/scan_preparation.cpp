@@ -1,5 +1,6 @@
 #include "scan_preparation.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <set>
 #include <tuple>
@@ -53,14 +54,30 @@ PreparedScan prepare_scan(const PointCloud& scan, const Trajectory& trajectory,
     s.origins.positions.push_back((pose.T.translation() - scan.origin).cast<float>());
   s.orientation = s.origins.positions.empty() ? "interior" : "trajectory";
 
-  s.coarse = registration::downsample(scan.points, config.coarse).points;
-  s.fine = registration::downsample(scan.points, config.fine).points;
+  using Clock = std::chrono::steady_clock;
+  auto t = Clock::now();
+  auto lap = [&t] {
+    const auto now = Clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - t).count();
+    t = now;
+    return ms;
+  };
+  // Isolated points are removed once, from the raw cloud; both clouds come from the rest.
+  auto fine_cfg = config.fine;
+  auto coarse_cfg = config.coarse;
+  const auto fine = registration::downsample(scan.points, fine_cfg);
+  coarse_cfg.isolated.enabled = false;
+  s.coarse = registration::downsample(fine.points, coarse_cfg).points;
+  s.fine = fine.points;
+  s.ms_downsample = lap();
   s.coarse_normals = oriented_normals(s.coarse, config.coarse_normals, s.origins, config.interior);
   s.fine_normals = oriented_normals(s.fine, config.fine_normals, s.origins, config.interior);
   drop_invalid(s.fine, s.fine_normals);
+  s.ms_normals = lap();
   // The coarse cloud keeps every point (RANSAC validates against all of them); FPFH marks
   // points without a normal invalid, and matching skips them.
   s.features = registration::compute_fpfh(s.coarse, s.coarse_normals, config.fpfh);
+  s.ms_fpfh = lap();
   s.points_per_cell = points_per_cell(s.fine, config.verdict.correlation_length);
   return s;
 }

@@ -17,6 +17,7 @@ struct PreparedScan {
   RayOrigins origins;                 ///< trajectory positions (offset frame); may be empty
   std::string orientation;            ///< "trajectory" or "interior"
   double points_per_cell = 1;         ///< fine points per correlation cell
+  double ms_downsample = 0, ms_normals = 0, ms_fpfh = 0;
 };
 
 PreparedScan prepare_scan(const PointCloud& scan, const Trajectory& trajectory,

@@ -3,6 +3,7 @@
 #include <octomap/OcTree.h>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -28,8 +29,16 @@ std::vector<int> assign_viewpoints(const PointCloud& cloud, const std::vector<in
   if (cloud.has_time()) {
     const double t0 = traj.poses.front().t - 1.0, t1 = traj.poses.back().t + 1.0;
     std::size_t inside = 0;
-    for (const int i : kept) inside += cloud.time[i] >= t0 && cloud.time[i] <= t1;
-    if (inside * 10 >= kept.size() * 9) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (const int i : kept) {
+      inside += cloud.time[i] >= t0 && cloud.time[i] <= t1;
+      lo = std::min(lo, cloud.time[i]);
+      hi = std::max(hi, cloud.time[i]);
+    }
+    // Times count only when they fall in the trajectory's span and cover most of it (a
+    // format's constant or per-sweep time field must not send every point to one pose).
+    const double span = traj.poses.back().t - traj.poses.front().t;
+    if (inside * 10 >= kept.size() * 9 && span > 0.0 && hi - lo >= 0.5 * span) {
       std::vector<double> times;
       for (const auto& p : traj.poses) times.push_back(p.t);
       for (std::size_t k = 0; k < kept.size(); ++k) {
@@ -155,7 +164,7 @@ std::string build_config_json(const BuildConfig& c, const BuildStats& s) {
   nlohmann::json j{
       {"downsample",
        {{"mode", octree ? "octree" : "voxel"},
-        {"voxel_size", octree ? nlohmann::json() : nlohmann::json(c.downsample.voxel_size)},
+        {"voxel_size", s.cell_size},  // the cell edge used, in either mode
         {"octree_level", octree ? nlohmann::json(c.downsample.octree_level) : nlohmann::json()},
         {"cell_size", s.cell_size},
         {"isolated_removal",

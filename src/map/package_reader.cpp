@@ -1,4 +1,5 @@
 #include <octomap/OcTree.h>
+#include <algorithm>
 #include <cstdio>
 #include <istream>
 #include <nlohmann/json.hpp>
@@ -38,6 +39,8 @@ struct MapPackage::Impl {
   std::span<const std::byte> occupancy;
   std::unique_ptr<octomap::OcTree> octree;
   std::optional<registration::PointIndex> index;
+  std::optional<registration::FeatureIndex> feature_index;
+  std::vector<std::uint8_t> feature_valid;
 
   explicit Impl(const std::filesystem::path& p) : path(p), file(p) {}
 
@@ -128,6 +131,14 @@ MapPackage::MapPackage(const std::filesystem::path& path, const LoadOptions& opt
   if (options.load_occupancy) m.load_octree();
   if (options.build_point_index && !m.points.empty())
     m.index.emplace(registration::Points(m.points.begin(), m.points.end()));
+  const auto features = this->features();
+  m.feature_valid.resize(m.points.size());
+  for (Eigen::Index i = 0; i < features.cols(); ++i)
+    m.feature_valid[i] = features.col(i).cwiseAbs().sum() > 0.f;
+  if (options.build_feature_index &&
+      std::find(m.feature_valid.begin(), m.feature_valid.end(), 1) != m.feature_valid.end())
+    m.feature_index.emplace(registration::Features(features), m.feature_valid,
+                            options.feature_index);
 }
 
 MapPackage::~MapPackage() = default;
@@ -201,6 +212,15 @@ const Zone* MapPackage::zone(std::string_view name) const {
 const registration::PointIndex& MapPackage::point_index() const {
   if (!impl_->index) throw std::logic_error("map package loaded without its point index");
   return *impl_->index;
+}
+
+const registration::FeatureIndex& MapPackage::feature_index() const {
+  if (!impl_->feature_index) throw std::logic_error("map package loaded without its feature index");
+  return *impl_->feature_index;
+}
+
+const std::vector<std::uint8_t>& MapPackage::feature_valid() const {
+  return impl_->feature_valid;
 }
 
 const std::string& MapPackage::header_json() const {

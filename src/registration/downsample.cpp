@@ -5,8 +5,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
-
-#include "adit/registration/point_index.hpp"
+#include <unordered_map>
 
 namespace adit::registration {
 namespace {
@@ -75,15 +74,61 @@ std::vector<int> non_isolated_indices(const Points& points, const IsolatedPointC
   if (!(config.radius > 0.f) || config.min_neighbors < 0) {
     throw std::invalid_argument("isolated-point removal: radius must be > 0, min_neighbors >= 0");
   }
+  require_finite(points);
   std::vector<int> kept;
   if (points.empty()) return kept;
-  const PointIndex index(points);
-  kept.reserve(points.size());
-  std::vector<Neighbor> found;
+
+  // Hash grid of cells with edge `radius`: a point's neighbours within the radius lie in
+  // its own and the 26 adjacent cells. Counting stops at min_neighbors.
+  const Grid grid = voxel_grid(points, config.radius);
+  const auto coord = [&](const Eigen::Vector3f& p) {
+    return ((p.cast<double>() - grid.origin) / grid.edge).array().floor().cast<std::int64_t>();
+  };
+  const auto pack = [](std::int64_t x, std::int64_t y, std::int64_t z) {
+    return (static_cast<std::uint64_t>(x) << (2 * kKeyBits)) |
+           (static_cast<std::uint64_t>(y) << kKeyBits) | static_cast<std::uint64_t>(z);
+  };
+  std::vector<std::pair<std::uint64_t, int>> order(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
-    // The point finds itself, so min_neighbors others need min_neighbors + 1 results.
-    index.radius(points[i], config.radius, found, config.min_neighbors + 1);
-    if (static_cast<int>(found.size()) > config.min_neighbors) kept.push_back(static_cast<int>(i));
+    const auto c = coord(points[i]);
+    order[i] = {pack(c[0], c[1], c[2]), static_cast<int>(i)};
+  }
+  std::sort(order.begin(), order.end());
+  Points sorted(points.size());
+  std::unordered_map<std::uint64_t, std::pair<std::size_t, std::size_t>> cells;
+  cells.reserve(points.size() / 4 + 1);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    sorted[k] = points[order[k].second];
+    auto [it, inserted] = cells.try_emplace(order[k].first, k, k + 1);
+    if (!inserted) it->second.second = k + 1;
+  }
+  const float r2 = config.radius * config.radius;
+  std::vector<std::uint8_t> keep(points.size(), 0);
+  for (std::size_t k = 0; k < sorted.size(); ++k) {
+    const auto c = coord(sorted[k]);
+    int count = 0;
+    for (std::int64_t dx = -1; dx <= 1 && count < config.min_neighbors; ++dx) {
+      for (std::int64_t dy = -1; dy <= 1 && count < config.min_neighbors; ++dy) {
+        for (std::int64_t dz = -1; dz <= 1 && count < config.min_neighbors; ++dz) {
+          const std::int64_t x = c[0] + dx, y = c[1] + dy, z = c[2] + dz;
+          if (x < 0 || y < 0 || z < 0 || x >= kMaxCells || y >= kMaxCells || z >= kMaxCells) {
+            continue;
+          }
+          const auto it = cells.find(pack(x, y, z));
+          if (it == cells.end()) continue;
+          for (std::size_t m = it->second.first; m < it->second.second; ++m) {
+            if (m != k && (sorted[m] - sorted[k]).squaredNorm() < r2 &&
+                ++count >= config.min_neighbors) {
+              break;
+            }
+          }
+        }
+      }
+    }
+    if (count >= config.min_neighbors) keep[static_cast<std::size_t>(order[k].second)] = 1;
+  }
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    if (keep[i]) kept.push_back(static_cast<int>(i));
   }
   return kept;
 }

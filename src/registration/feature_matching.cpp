@@ -1,6 +1,8 @@
 #include "adit/registration/feature_matching.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -24,12 +26,40 @@ void require_finite(const Features& features, const char* what) {
   }
 }
 
-flann::IndexParams index_params(const FeatureIndexConfig& config) {
+using Distance = flann::L2<float>;
+using NNIndex = flann::NNIndex<Distance>;
+
+std::unique_ptr<NNIndex> make_index(const flann::Matrix<float>& data,
+                                    const FeatureIndexConfig& config) {
   if (config.search == FeatureSearch::exact) {
-    return flann::KDTreeSingleIndexParams(config.leaf_size);
+    return std::make_unique<flann::KDTreeSingleIndex<Distance>>(
+        data, flann::KDTreeSingleIndexParams(config.leaf_size));
   }
-  return flann::KDTreeIndexParams(config.trees);
+  return std::make_unique<flann::KDTreeIndex<Distance>>(data,
+                                                        flann::KDTreeIndexParams(config.trees));
 }
+
+// FNV-1a, 64 bit.
+std::uint64_t fnv1a(const void* data, std::size_t size) {
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t i = 0; i < size; ++i) h = (h ^ bytes[i]) * 1099511628211ull;
+  return h;
+}
+
+constexpr char kMagic[8] = {'A', 'D', 'F', 'I', 'D', 'X', '0', '1'};
+
+struct BlobHeader {  // stored as raw bytes, little-endian (x86-64, aarch64)
+  char magic[8];
+  std::uint32_t search;
+  std::uint32_t trees;
+  std::uint32_t leaf_size;
+  std::uint32_t reserved;
+  std::uint64_t rows;
+  std::uint64_t features_hash;
+  std::uint64_t payload_size;
+  std::uint64_t payload_hash;
+};
 
 }  // namespace
 
@@ -38,11 +68,16 @@ struct FeatureIndex::Impl {
   Features data;             // indexed descriptors, contiguous (row-major n x 33 for FLANN)
   std::vector<int> columns;  // data column -> column of the caller's Features
   std::vector<int> row_of;   // caller's column -> data column, -1 if not indexed
-  std::unique_ptr<flann::Index<flann::L2<float>>> index;
+  std::unique_ptr<NNIndex> index;
+
+  flann::Matrix<float> matrix() {
+    return flann::Matrix<float>(data.data(), columns.size(), kFpfhBins);
+  }
 };
 
 FeatureIndex::FeatureIndex(const Features& features, const std::vector<std::uint8_t>& valid,
-                           const FeatureIndexConfig& config)
+                           const FeatureIndexConfig& config,
+                           const std::vector<std::uint8_t>* restored)
     : impl_(std::make_unique<Impl>()) {
   if (!valid.empty() && valid.size() != static_cast<std::size_t>(features.cols())) {
     throw std::invalid_argument("FeatureIndex: " + std::to_string(valid.size()) +
@@ -66,9 +101,86 @@ FeatureIndex::FeatureIndex(const Features& features, const std::vector<std::uint
     impl_->data.col(static_cast<Eigen::Index>(j)) = features.col(impl_->columns[j]);
   }
   if (impl_->columns.empty()) return;
-  const flann::Matrix<float> matrix(impl_->data.data(), impl_->columns.size(), kFpfhBins);
-  impl_->index = std::make_unique<flann::Index<flann::L2<float>>>(matrix, index_params(config));
-  impl_->index->buildIndex();
+  impl_->index = make_index(impl_->matrix(), config);
+  if (restored == nullptr) {
+    impl_->index->buildIndex();
+    return;
+  }
+  // Restore a serialised structure over the same descriptors.
+  BlobHeader header{};
+  if (restored->size() < sizeof(header)) {
+    throw std::invalid_argument("FeatureIndex: serialised index is truncated (no header)");
+  }
+  std::memcpy(&header, restored->data(), sizeof(header));
+  const std::size_t payload = restored->size() - sizeof(header);
+  if (std::memcmp(header.magic, kMagic, sizeof(kMagic)) != 0) {
+    throw std::invalid_argument("FeatureIndex: serialised index has a wrong magic number");
+  }
+  if (header.search != static_cast<std::uint32_t>(config.search) ||
+      header.trees != static_cast<std::uint32_t>(config.trees) ||
+      header.leaf_size != static_cast<std::uint32_t>(config.leaf_size)) {
+    throw std::invalid_argument("FeatureIndex: serialised index was built with another config");
+  }
+  if (header.payload_size != payload) {
+    throw std::invalid_argument("FeatureIndex: serialised index is truncated (" +
+                                std::to_string(payload) + " of " +
+                                std::to_string(header.payload_size) + " bytes)");
+  }
+  if (header.rows != impl_->columns.size() ||
+      header.features_hash !=
+          fnv1a(impl_->data.data(), sizeof(float) * static_cast<std::size_t>(impl_->data.size()))) {
+    throw std::invalid_argument(
+        "FeatureIndex: serialised index belongs to other descriptors or validity flags");
+  }
+  const unsigned char* body = restored->data() + sizeof(header);
+  if (header.payload_hash != fnv1a(body, payload)) {
+    throw std::invalid_argument("FeatureIndex: serialised index is corrupt (checksum mismatch)");
+  }
+  FILE* stream = fmemopen(const_cast<unsigned char*>(body), payload, "rb");
+  if (stream == nullptr) throw std::runtime_error("FeatureIndex: fmemopen failed");
+  try {
+    impl_->index->loadIndex(stream);
+  } catch (const std::exception& e) {
+    std::fclose(stream);
+    throw std::invalid_argument(std::string("FeatureIndex: cannot restore index: ") + e.what());
+  }
+  std::fclose(stream);
+}
+
+FeatureIndex::FeatureIndex(const Features& features, const std::vector<std::uint8_t>& valid,
+                           const FeatureIndexConfig& config)
+    : FeatureIndex(features, valid, config, nullptr) {}
+
+FeatureIndex FeatureIndex::restore(const Features& features, const std::vector<std::uint8_t>& valid,
+                                   const FeatureIndexConfig& config,
+                                   const std::vector<std::uint8_t>& serialized) {
+  return FeatureIndex(features, valid, config, &serialized);
+}
+
+std::vector<std::uint8_t> FeatureIndex::serialize() const {
+  BlobHeader header{};
+  std::memcpy(header.magic, kMagic, sizeof(kMagic));
+  header.search = static_cast<std::uint32_t>(impl_->config.search);
+  header.trees = static_cast<std::uint32_t>(impl_->config.trees);
+  header.leaf_size = static_cast<std::uint32_t>(impl_->config.leaf_size);
+  header.rows = impl_->columns.size();
+  header.features_hash =
+      fnv1a(impl_->data.data(), sizeof(float) * static_cast<std::size_t>(impl_->data.size()));
+  std::vector<std::uint8_t> out(sizeof(header));
+  if (impl_->index) {
+    char* buffer = nullptr;
+    std::size_t length = 0;
+    FILE* stream = open_memstream(&buffer, &length);
+    if (stream == nullptr) throw std::runtime_error("FeatureIndex: open_memstream failed");
+    impl_->index->saveIndex(stream);
+    std::fclose(stream);
+    out.insert(out.end(), buffer, buffer + length);
+    std::free(buffer);
+  }
+  header.payload_size = out.size() - sizeof(header);
+  header.payload_hash = fnv1a(out.data() + sizeof(header), header.payload_size);
+  std::memcpy(out.data(), &header, sizeof(header));
+  return out;
 }
 
 FeatureIndex::~FeatureIndex() = default;

@@ -30,6 +30,23 @@ Normals oriented(const Points& points, const Normals& normals, const std::vector
   return orient_toward_viewpoints(points, normals, mapped);
 }
 
+// Share of source points whose nearest target point is within `max_d` and whose
+// point-to-plane distance to it is below `plane_d`.
+double tight_fitness(const Points& source, const PointIndex& target, const Normals& normals,
+                     const Eigen::Isometry3d& T, double max_d, double plane_d) {
+  const Eigen::Matrix3f R = T.linear().cast<float>();
+  const Eigen::Vector3f t = T.translation().cast<float>();
+  std::size_t in = 0;
+  for (const auto& p : source) {
+    const Eigen::Vector3f q = R * p + t;
+    const Neighbor nb = target.nearest(q, static_cast<float>(max_d));
+    if (!nb.found()) continue;
+    const auto j = static_cast<std::size_t>(nb.index);
+    in += std::abs(normals[j].dot(q - target.points()[j])) < plane_d;
+  }
+  return static_cast<double>(in) / static_cast<double>(source.size());
+}
+
 }  // namespace
 
 PreparedCloud prepare_cloud(const Points& points, const Viewpoints& viewpoints,
@@ -109,12 +126,23 @@ GlobalRegistrationResult register_prepared(const PreparedCloud& source, const Pr
   for (int i = 0; i < n; ++i) {
     RegistrationCandidate c;
     c.coarse = rr.hypotheses[static_cast<std::size_t>(i)];
-    c.refined = align_icp(source.icp_points, *target.icp_point_index, target.icp_normals,
-                          c.coarse.T_target_source, ic);
+    Eigen::Isometry3d start = c.coarse.T_target_source;
+    if (config.icp_coarse_distance > 0.0) {
+      IcpConfig wide = ic;
+      wide.max_correspondence_distance = config.icp_coarse_distance;
+      wide.max_iterations = config.icp_coarse_iterations;
+      start = align_icp(source.icp_points, *target.icp_point_index, target.icp_normals, start, wide)
+                  .T_target_source;
+    }
+    c.refined =
+        align_icp(source.icp_points, *target.icp_point_index, target.icp_normals, start, ic);
+    c.tight_fitness = tight_fitness(source.icp_points, *target.icp_point_index, target.icp_normals,
+                                    c.refined.T_target_source, ic.max_correspondence_distance,
+                                    config.score_plane_distance);
     out.candidates.push_back(std::move(c));
   }
   std::stable_sort(out.candidates.begin(), out.candidates.end(), [](const auto& a, const auto& b) {
-    if (a.refined.fitness != b.refined.fitness) return a.refined.fitness > b.refined.fitness;
+    if (a.tight_fitness != b.tight_fitness) return a.tight_fitness > b.tight_fitness;
     return a.refined.inlier_rmse < b.refined.inlier_rmse;
   });
   // Hypotheses that ICP took to the same pose count once.
@@ -126,8 +154,8 @@ GlobalRegistrationResult register_prepared(const PreparedCloud& source, const Pr
     if (!dup) unique.push_back(std::move(c));
   }
   out.candidates = std::move(unique);
-  if (out.candidates.size() > 1 && out.candidates[0].refined.fitness > 0)
-    out.ambiguity_ratio = out.candidates[1].refined.fitness / out.candidates[0].refined.fitness;
+  if (out.candidates.size() > 1 && out.candidates[0].tight_fitness > 0)
+    out.ambiguity_ratio = out.candidates[1].tight_fitness / out.candidates[0].tight_fitness;
   out.times.icp = seconds_since(t0);
   out.times.total = seconds_since(t_all);
   return out;

@@ -344,8 +344,9 @@ RansacResult ransac(const Points& source, const PointIndex& target,
     st.validations += static_cast<long long>(chosen.size());
     for (const auto& h : chosen) insert_distinct(kept, h, config);
     if (!kept.empty())
-      needed = required_iterations(kept.front().inlier_ratio, k, config.confidence,
-                                   config.max_iterations);
+      needed = std::max<long long>(required_iterations(kept.front().inlier_ratio, k,
+                                                       config.confidence, config.max_iterations),
+                                   std::min(config.min_iterations, config.max_iterations));
   }
   st.required_iterations = needed;
   result.hypotheses = std::move(kept);

@@ -56,14 +56,16 @@ double slab(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vec
 struct Local {
   Eigen::Vector3d o, d;
 };
-Local to_local(const MovingObject::Placement& pl, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+Local to_local(const MovingObject::Placement& pl, const Eigen::Vector3d& o,
+               const Eigen::Vector3d& d) {
   const Eigen::Vector3d x = pl.heading, y(-x.y(), x.x(), 0);
   const Eigen::Vector3d r = o - pl.floor;
   return {{r.dot(x), r.dot(y), r.z()}, {d.dot(x), d.dot(y), d.z()}};
 }
 }  // namespace
 
-double MovingObject::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t) const {
+double MovingObject::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
+                               double t) const {
   const double inf = std::numeric_limits<double>::infinity();
   const Placement pl = at(t);
   const Local l = to_local(pl, origin, dir);
@@ -96,7 +98,8 @@ double MovingObject::surface_distance(const Eigen::Vector3d& p, double t) const 
   const Local l = to_local(pl, p, Eigen::Vector3d::UnitX());
   const Eigen::Vector3d q = l.o;
   if (shape == Shape::vehicle) {
-    const Eigen::Vector3d lo(-0.5 * length_m, -0.5 * width_m, 0.3), hi(0.5 * length_m, 0.5 * width_m, vehicle_height_m);
+    const Eigen::Vector3d lo(-0.5 * length_m, -0.5 * width_m, 0.3),
+        hi(0.5 * length_m, 0.5 * width_m, vehicle_height_m);
     const Eigen::Vector3d c = 0.5 * (lo + hi), h = 0.5 * (hi - lo);
     const Eigen::Vector3d d = (q - c).cwiseAbs() - h;
     const double outside = d.cwiseMax(0.0).norm();

@@ -29,7 +29,8 @@ ImuStream simulate_imu(const Trajectory& trajectory, const ImuConfig& c, bool no
   const Eigen::Vector3d g = Eigen::Vector3d::UnitZ() * -c.gravity_mps2;
   out.samples.reserve(s.size() - 2);
   for (std::size_t i = 1; i + 1 < s.size(); ++i) {
-    const Eigen::Vector3d a = (s[i + 1].position - 2 * s[i].position + s[i - 1].position) / (dt * dt);
+    const Eigen::Vector3d a =
+        (s[i + 1].position - 2 * s[i].position + s[i - 1].position) / (dt * dt);
     const Eigen::Matrix3d R = s[i].orientation.toRotationMatrix();
     const Eigen::AngleAxisd rel(s[i - 1].orientation.conjugate() * s[i + 1].orientation);
     ImuSample m;

@@ -10,15 +10,24 @@ namespace adit::sim {
 
 const char* section_type_name(SectionType type) {
   switch (type) {
-    case SectionType::regular_drift: return "regular_drift";
-    case SectionType::irregular_ceiling: return "irregular_ceiling";
-    case SectionType::curved_drift: return "curved_drift";
-    case SectionType::intersection: return "intersection";
-    case SectionType::railing_sump: return "railing_sump";
-    case SectionType::straight_featureless: return "straight_featureless";
-    case SectionType::twin_drifts: return "twin_drifts";
-    case SectionType::ramp: return "ramp";
-    case SectionType::niche: return "niche";
+    case SectionType::regular_drift:
+      return "regular_drift";
+    case SectionType::irregular_ceiling:
+      return "irregular_ceiling";
+    case SectionType::curved_drift:
+      return "curved_drift";
+    case SectionType::intersection:
+      return "intersection";
+    case SectionType::railing_sump:
+      return "railing_sump";
+    case SectionType::straight_featureless:
+      return "straight_featureless";
+    case SectionType::twin_drifts:
+      return "twin_drifts";
+    case SectionType::ramp:
+      return "ramp";
+    case SectionType::niche:
+      return "niche";
   }
   return "unknown";
 }
@@ -29,7 +38,9 @@ double DriftProfile::roof_at(double u) const {
   return wall_height_m + (height_m - wall_height_m) * std::sqrt(std::max(0.0, 1.0 - x * x));
 }
 
-double Drift::length() const { return path_length(centerline); }
+double Drift::length() const {
+  return path_length(centerline);
+}
 
 namespace {
 Eigen::Vector3d heading_of(const std::vector<Eigen::Vector3d>& path) {
@@ -65,7 +76,8 @@ void append_arc(std::vector<Eigen::Vector3d>& path, double radius, double angle_
     const double a = angle_rad * i / n;
     const Eigen::Vector3d r0 = start - centre;
     const double c = std::cos(a), s = std::sin(a);
-    Eigen::Vector3d p = centre + Eigen::Vector3d(c * r0.x() - s * r0.y(), s * r0.x() + c * r0.y(), 0);
+    Eigen::Vector3d p =
+        centre + Eigen::Vector3d(c * r0.x() - s * r0.y(), s * r0.x() + c * r0.y(), 0);
     p.z() = start.z() + grade * arc * i / n;
     path.push_back(p);
   }

@@ -20,8 +20,8 @@ void add_box(TriangleMesh& mesh, const Eigen::Vector3d& centre, const Eigen::Mat
   }
 }
 
-void add_tube(TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& path, double radius, int sides,
-              PointLabel label, int drift) {
+void add_tube(TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& path, double radius,
+              int sides, PointLabel label, int drift) {
   if (path.size() < 2 || sides < 3) throw std::invalid_argument("add_tube: degenerate tube");
   const int base = static_cast<int>(mesh.vertices.size());
   for (std::size_t i = 0; i < path.size(); ++i) {

@@ -47,8 +47,7 @@ std::vector<ProfileVertex> make_profile(const DriftProfile& p, double res) {
     n.normalize();
     out.push_back({u, v, n.x(), n.y(), false});
   }
-  for (int j = 0; j < nw; ++j)
-    out.push_back({half, p.wall_height_m * (nw - j) / nw, 1, 0, false});
+  for (int j = 0; j < nw; ++j) out.push_back({half, p.wall_height_m * (nw - j) / nw, 1, 0, false});
   return out;
 }
 
@@ -80,7 +79,9 @@ Frame frame_at(const Drift& d, double s, double res) {
 class DriftSurface {
  public:
   DriftSurface(const Drift& d, const ReliefConfig& relief, std::uint64_t seed, int index)
-      : d_(d), relief_(relief), seed_(d.relief_seed ? d.relief_seed : stream_seed(seed, "relief", index)) {
+      : d_(d),
+        relief_(relief),
+        seed_(d.relief_seed ? d.relief_seed : stream_seed(seed, "relief", index)) {
     Random rng(stream_seed(seed_, "cavities"));
     const double len = d.length();
     const int n = static_cast<int>(std::round(len * d.overbreak_per_100m / 100.0));
@@ -90,11 +91,13 @@ class DriftSurface {
       const double th = rng.uniform(0.0, M_PI);  // on the walls or the arch
       const double half = 0.5 * d.profile.width_m;
       const double u = -half * std::cos(th);
-      const double v = std::min(d.profile.roof_at(u), 1.0 + (d.profile.height_m - 1.0) * std::sin(th));
+      const double v =
+          std::min(d.profile.roof_at(u), 1.0 + (d.profile.height_m - 1.0) * std::sin(th));
       Cavity c;
       c.s = s;
       c.centre = f.p + u * f.l + v * Eigen::Vector3d::UnitZ();
-      c.depth = rng.uniform(relief.overbreak_depth_m[0], relief.overbreak_depth_m[1]) * d.relief_scale;
+      c.depth =
+          rng.uniform(relief.overbreak_depth_m[0], relief.overbreak_depth_m[1]) * d.relief_scale;
       c.radius = rng.uniform(relief.overbreak_radius_m[0], relief.overbreak_radius_m[1]);
       cavities_.push_back(c);
     }
@@ -105,14 +108,15 @@ class DriftSurface {
     const Eigen::Vector3d q = p - d_.relief_shift;
     double disp = 0;
     for (int o = 0; o < 4; ++o)
-      disp += relief_.amplitudes_m[o] *
-              detail::value_noise(q / relief_.wavelengths_m[o], seed_ + static_cast<std::uint64_t>(o));
+      disp += relief_.amplitudes_m[o] * detail::value_noise(q / relief_.wavelengths_m[o],
+                                                            seed_ + static_cast<std::uint64_t>(o));
     disp *= d_.relief_scale;
     if (floor) return disp * relief_.floor_factor;
     if (v > d_.profile.wall_height_m) disp *= d_.roof_relief_scale;
     for (const Cavity& c : cavities_) {
       if (std::abs(c.s - s) > 3 * c.radius) continue;
-      disp += c.depth * std::exp(-(q - c.centre + d_.relief_shift).squaredNorm() / (c.radius * c.radius));
+      disp += c.depth *
+              std::exp(-(q - c.centre + d_.relief_shift).squaredNorm() / (c.radius * c.radius));
     }
     return disp;
   }
@@ -188,7 +192,8 @@ struct SegmentIndex {
   std::unordered_map<std::uint64_t, std::vector<std::pair<int, int>>> cells;
   static std::uint64_t key(std::int64_t x, std::int64_t y, std::int64_t z) {
     return (static_cast<std::uint64_t>(x & 0x1FFFFF) << 42) |
-           (static_cast<std::uint64_t>(y & 0x1FFFFF) << 21) | static_cast<std::uint64_t>(z & 0x1FFFFF);
+           (static_cast<std::uint64_t>(y & 0x1FFFFF) << 21) |
+           static_cast<std::uint64_t>(z & 0x1FFFFF);
   }
   void insert(const MineLayout& layout) {
     for (std::size_t i = 0; i < layout.drifts.size(); ++i) {
@@ -198,14 +203,17 @@ struct SegmentIndex {
         const Eigen::Vector3d lo = d.centerline[k - 1].cwiseMin(d.centerline[k]).array() - pad;
         const Eigen::Vector3d hi = d.centerline[k - 1].cwiseMax(d.centerline[k]).array() + pad;
         for (auto x = std::int64_t(std::floor(lo.x() / cell)); x <= std::floor(hi.x() / cell); ++x)
-          for (auto y = std::int64_t(std::floor(lo.y() / cell)); y <= std::floor(hi.y() / cell); ++y)
-            for (auto z = std::int64_t(std::floor(lo.z() / cell)); z <= std::floor(hi.z() / cell); ++z)
+          for (auto y = std::int64_t(std::floor(lo.y() / cell)); y <= std::floor(hi.y() / cell);
+               ++y)
+            for (auto z = std::int64_t(std::floor(lo.z() / cell)); z <= std::floor(hi.z() / cell);
+                 ++z)
               cells[key(x, y, z)].emplace_back(static_cast<int>(i), static_cast<int>(k));
       }
     }
   }
   const std::vector<std::pair<int, int>>* find(const Eigen::Vector3d& p) const {
-    auto it = cells.find(key(std::int64_t(std::floor(p.x() / cell)), std::int64_t(std::floor(p.y() / cell)),
+    auto it = cells.find(key(std::int64_t(std::floor(p.x() / cell)),
+                             std::int64_t(std::floor(p.y() / cell)),
                              std::int64_t(std::floor(p.z() / cell))));
     return it == cells.end() ? nullptr : &it->second;
   }
@@ -264,7 +272,8 @@ void add_infrastructure(TriangleMesh& mesh, const Drift& d, const MineLayout& la
     add_tube(mesh, line(-(half - 0.4), 2.25, s0, s1), 0.05, 6, label, index);
   }
   if (in.cables) add_tube(mesh, line(half - 0.25, 2.2, s0, s1), 0.03, 6, label, index);
-  if (in.vent_duct) add_tube(mesh, line(0.9, d.profile.height_m - 0.95, s0, s1), 0.38, 12, label, index);
+  if (in.vent_duct)
+    add_tube(mesh, line(0.9, d.profile.height_m - 0.95, s0, s1), 0.38, 12, label, index);
   if (in.rails) {
     add_tube(mesh, line(0.55, 0.07, s0, s1), 0.05, 4, label, index);
     add_tube(mesh, line(-0.55, 0.07, s0, s1), 0.05, 4, label, index);
@@ -288,10 +297,10 @@ void add_infrastructure(TriangleMesh& mesh, const Drift& d, const MineLayout& la
     for (double s = s0 + 0.75; s < s1 - 0.3; s += 1.5) {
       const Frame f = frame_at(d, s, res);
       for (double th : angles) {
-        ProfileVertex pv{-half * std::cos(th), d.profile.wall_height_m +
-                                                   (d.profile.height_m - d.profile.wall_height_m) *
-                                                       std::sin(th),
-                         0, 0, false};
+        ProfileVertex pv{
+            -half * std::cos(th),
+            d.profile.wall_height_m + (d.profile.height_m - d.profile.wall_height_m) * std::sin(th),
+            0, 0, false};
         Eigen::Vector2d n(-std::cos(th) / half,
                           std::sin(th) / (d.profile.height_m - d.profile.wall_height_m));
         n.normalize();
@@ -317,7 +326,8 @@ void add_infrastructure(TriangleMesh& mesh, const Drift& d, const MineLayout& la
     }
     std::vector<int> ring;
     for (const auto& pv : shrunk)
-      ring.push_back(mesh.add_vertex((f.p + pv.u * f.l + pv.v * Eigen::Vector3d::UnitZ()).cast<float>()));
+      ring.push_back(
+          mesh.add_vertex((f.p + pv.u * f.l + pv.v * Eigen::Vector3d::UnitZ()).cast<float>()));
     add_cap(mesh, ring, surf, f, shrunk, 1.0, d.profile.height_m, 0.5, label, index, false);
   }
   if (in.equipment) {
@@ -389,7 +399,8 @@ Mine build_mine(const MineLayout& layout, const MeshConfig& config, std::uint64_
       }
     const auto ring_of = [&](int k) {
       std::vector<int> ring(m);
-      for (std::size_t j = 0; j < m; ++j) ring[j] = base + k * static_cast<int>(m) + static_cast<int>(j);
+      for (std::size_t j = 0; j < m; ++j)
+        ring[j] = base + k * static_cast<int>(m) + static_cast<int>(j);
       return ring;
     };
     if (d.cap_end)
@@ -411,7 +422,8 @@ Mine build_mine(const MineLayout& layout, const MeshConfig& config, std::uint64_
   for (std::size_t t = 0; t < mesh.size(); ++t) {
     const Eigen::Vector3i& tri = mesh.triangles[t];
     const Eigen::Vector3d c =
-        ((mesh.vertices[tri[0]] + mesh.vertices[tri[1]] + mesh.vertices[tri[2]]) / 3.0f).cast<double>();
+        ((mesh.vertices[tri[0]] + mesh.vertices[tri[1]] + mesh.vertices[tri[2]]) / 3.0f)
+            .cast<double>();
     const int own = mesh.drift_ids[t];
     bool drop = false;
     if (const auto* cands = index.find(c)) {
@@ -419,9 +431,15 @@ Mine build_mine(const MineLayout& layout, const MeshConfig& config, std::uint64_
         if (j == own) continue;
         const Drift& other = layout.drifts[j];
         switch (parts[t]) {
-          case Part::floor: drop = j < own && in_floor_slab(other, k, c); break;
-          case Part::infra: drop = j < own && in_void(other, k, c, 0.0); break;
-          default: drop = in_void(other, k, c, 0.02); break;
+          case Part::floor:
+            drop = j < own && in_floor_slab(other, k, c);
+            break;
+          case Part::infra:
+            drop = j < own && in_void(other, k, c, 0.0);
+            break;
+          default:
+            drop = in_void(other, k, c, 0.02);
+            break;
         }
         if (drop) break;
       }

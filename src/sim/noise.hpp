@@ -16,7 +16,9 @@ inline double lattice(std::int64_t x, std::int64_t y, std::int64_t z, std::uint6
   return static_cast<double>(h >> 11) * 0x1.0p-52 - 1.0;
 }
 
-inline double fade(double t) { return t * t * t * (t * (t * 6 - 15) + 10); }
+inline double fade(double t) {
+  return t * t * t * (t * (t * 6 - 15) + 10);
+}
 
 inline double value_noise(const Eigen::Vector3d& p, std::uint64_t seed) {
   const double fx = std::floor(p.x()), fy = std::floor(p.y()), fz = std::floor(p.z());

@@ -226,8 +226,9 @@ MineLayout large(std::uint64_t seed) {
     const double y0 = m.drifts[spine_id].centerline.back().y() - 180.0;
     std::vector<int> drifts;
     for (int k = 0; k < 4; ++k) {
-      const double at = project_onto(m.drifts[spine_id].centerline,
-                                     {0, y0 + 20 + 50.0 * k, m.drifts[spine_id].centerline.back().z()});
+      const double at =
+          project_onto(m.drifts[spine_id].centerline,
+                       {0, y0 + 20 + 50.0 * k, m.drifts[spine_id].centerline.back().z()});
       Drift d = make_branch(m, spine_id, at, -90 * kDeg, 800 + rng.uniform(0, 40),
                             "level" + std::to_string(level + 1) + "_drift" + std::to_string(k));
       d.infra = services();

@@ -32,9 +32,11 @@ RayCaster::RayCaster(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>())
                                                         mesh.vertices.size() + 1));
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
     for (int k = 0; k < 3; ++k) v[3 * i + k] = mesh.vertices[i][k];
-  v[3 * mesh.vertices.size()] = v[3 * mesh.vertices.size() + 1] = v[3 * mesh.vertices.size() + 2] = 0;
-  auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-      geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.triangles.size()));
+  v[3 * mesh.vertices.size()] = v[3 * mesh.vertices.size() + 1] = v[3 * mesh.vertices.size() + 2] =
+      0;
+  auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0,
+                                                           RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+                                                           mesh.triangles.size()));
   for (std::size_t i = 0; i < mesh.triangles.size(); ++i)
     for (int k = 0; k < 3; ++k) t[3 * i + k] = static_cast<unsigned>(mesh.triangles[i][k]);
   rtcCommitGeometry(geom);

@@ -56,14 +56,20 @@ struct Router {
 
 }  // namespace
 
-std::vector<std::vector<Eigen::Vector3d>> mapping_route(const MineLayout& layout, double end_margin_m) {
-  Router r{layout, end_margin_m, std::vector<std::vector<std::pair<double, int>>>(layout.drifts.size()), {}, {}};
+std::vector<std::vector<Eigen::Vector3d>> mapping_route(const MineLayout& layout,
+                                                        double end_margin_m) {
+  Router r{layout,
+           end_margin_m,
+           std::vector<std::vector<std::pair<double, int>>>(layout.drifts.size()),
+           {},
+           {}};
   for (std::size_t i = 0; i < layout.drifts.size(); ++i) {
     const Drift& d = layout.drifts[i];
     if (d.parent < 0 || !d.in_map || d.type == SectionType::niche) continue;
     if (usable_end(d, end_margin_m) < 3.0) continue;
     const Drift& p = layout.drifts[d.parent];
-    r.children[d.parent].emplace_back(project_onto(p.centerline, d.centerline.front()), static_cast<int>(i));
+    r.children[d.parent].emplace_back(project_onto(p.centerline, d.centerline.front()),
+                                      static_cast<int>(i));
   }
   for (auto& c : r.children) std::sort(c.begin(), c.end());
   r.visit(layout.mapping_root, end_margin_m, false);

@@ -12,7 +12,8 @@ std::vector<double> frame_times(const SensorSpec& spec, const Trajectory& trajec
   std::vector<double> out;
   if (trajectory.empty()) return out;
   const double period = 1.0 / spec.frame_rate_hz;
-  const double first = std::ceil(trajectory.start() * spec.frame_rate_hz - 1e-9) / spec.frame_rate_hz;
+  const double first =
+      std::ceil(trajectory.start() * spec.frame_rate_hz - 1e-9) / spec.frame_rate_hz;
   for (long k = 0;; ++k) {
     const double t = first + k * period;
     if (t + period > trajectory.end() + 1e-9) break;
@@ -23,7 +24,8 @@ std::vector<double> frame_times(const SensorSpec& spec, const Trajectory& trajec
 
 PointCloud simulate_frame(const World& world, const SensorSpec& spec, const Trajectory& trajectory,
                           double frame_start_s, const FrameEffects& fx, std::uint64_t seed) {
-  if (!world.caster || !world.mesh) throw std::invalid_argument("simulate_frame: the world has no mesh");
+  if (!world.caster || !world.mesh)
+    throw std::invalid_argument("simulate_frame: the world has no mesh");
   const double inf = std::numeric_limits<double>::infinity();
   Random rng(seed);
   PointCloud out;
@@ -76,10 +78,18 @@ PointCloud simulate_frame(const World& world, const SensorSpec& spec, const Traj
     out.ring.push_back(ray.ring);
     float intensity = 0;
     switch (label) {
-      case PointLabel::infrastructure: intensity = float(60 + 120 * cos_inc); break;
-      case PointLabel::dust: intensity = float(4 + 8 * rng.uniform()); break;
-      case PointLabel::moving: intensity = 90.0f; break;
-      default: intensity = float((20 + 60 * cos_inc) / (1.0 + 0.002 * r * r)); break;
+      case PointLabel::infrastructure:
+        intensity = float(60 + 120 * cos_inc);
+        break;
+      case PointLabel::dust:
+        intensity = float(4 + 8 * rng.uniform());
+        break;
+      case PointLabel::moving:
+        intensity = 90.0f;
+        break;
+      default:
+        intensity = float((20 + 60 * cos_inc) / (1.0 + 0.002 * r * r));
+        break;
     }
     out.intensity.push_back(intensity);
     out.classification.push_back(static_cast<std::uint8_t>(label));

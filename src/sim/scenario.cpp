@@ -30,7 +30,9 @@ json matrix_json(const Eigen::Matrix4d& M) {
     for (int c = 0; c < 4; ++c) a.push_back(M(r, c));
   return a;
 }
-json vec_json(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+json vec_json(const Eigen::Vector3d& v) {
+  return json::array({v.x(), v.y(), v.z()});
+}
 
 template <class F>
 void parallel_for(std::size_t n, int threads, F&& f) {
@@ -49,7 +51,7 @@ void parallel_for(std::size_t n, int threads, F&& f) {
 }
 
 struct SimFrame {
-  PointCloud raw;                  // sensor frame at each point's time
+  PointCloud raw;                    // sensor frame at each point's time
   std::vector<Eigen::Vector3d> ref;  // points in the reference frame (deskewed, exact poses)
 };
 
@@ -115,7 +117,9 @@ MotionConfig motion_for(const SensorSpec& s) {
 }
 
 void validate(const ScenarioConfig& c) {
-  const auto bad = [](const std::string& what) { throw std::invalid_argument("simulate: " + what); };
+  const auto bad = [](const std::string& what) {
+    throw std::invalid_argument("simulate: " + what);
+  };
   if (!(c.map_voxel_m > 0.01 && c.map_voxel_m <= 2)) bad("map_voxel_m must be in (0.01, 2] m");
   if (!(c.local_voxel_m >= 0 && c.local_voxel_m <= 2)) bad("local_voxel_m must be in [0, 2] m");
   if (!(c.map_frame_spacing_m > 0.1)) bad("map_frame_spacing_m must be > 0.1 m");
@@ -126,11 +130,13 @@ void validate(const ScenarioConfig& c) {
   for (double l : c.lengths_m)
     if (!(l >= 2 && l <= 500)) bad("section lengths must be in [2, 500] m");
   if (c.sections < 0 || c.sections > 1000) bad("sections must be in [0, 1000]");
-  if (c.negative_sections < 0 || c.negative_sections > 100) bad("negative_sections must be in [0, 100]");
+  if (c.negative_sections < 0 || c.negative_sections > 100)
+    bad("negative_sections must be in [0, 100]");
   if (c.gcp_count < 3 || c.gcp_count > 1000) bad("gcp_count must be in [3, 1000]");
   if (c.flash_frame_stride < 1) bad("flash_frame_stride must be >= 1");
   if (c.threads < 1 || c.threads > 64) bad("threads must be in [1, 64]");
-  if (!(c.trajectory_rate_hz > 0 && c.trajectory_rate_hz <= 1000)) bad("trajectory_rate_hz must be in (0, 1000]");
+  if (!(c.trajectory_rate_hz > 0 && c.trajectory_rate_hz <= 1000))
+    bad("trajectory_rate_hz must be in (0, 1000]");
 }
 
 struct Plan {
@@ -189,11 +195,12 @@ std::vector<Plan> plan_sections(const ScenarioConfig& c, const MineLayout& layou
       out.push_back(p);
       return;
     }
-    throw std::invalid_argument("simulate: preset '" + layout.preset + "' has no drift long enough for a " +
-                                fixed(len, 0) + " m section");
+    throw std::invalid_argument("simulate: preset '" + layout.preset +
+                                "' has no drift long enough for a " + fixed(len, 0) + " m section");
   };
   if (in_map.empty()) throw std::invalid_argument("simulate: preset has no section zones");
-  for (std::size_t k = 0; k < requests.size(); ++k) place(in_map, k, requests[k].first, requests[k].second, true);
+  for (std::size_t k = 0; k < requests.size(); ++k)
+    place(in_map, k, requests[k].first, requests[k].second, true);
   if (!negatives.empty())
     for (int k = 0; k < c.negative_sections; ++k)
       place(negatives, static_cast<std::size_t>(k), c.sensors[k % ns], c.negative_length_m, false);
@@ -235,7 +242,8 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const fs::path& 
   ScenarioSummary summary;
   summary.triangles = mine.mesh.size();
 
-  World world{&mine.mesh, &caster, config.dust ? global_dust(layout, rng) : std::vector<DustCloud>{}, {}};
+  World world{
+      &mine.mesh, &caster, config.dust ? global_dust(layout, rng) : std::vector<DustCloud>{}, {}};
 
   // --- mapping run -------------------------------------------------------------
   const SensorSpec& mspec = sensor(config.mapping_sensor);
@@ -285,8 +293,10 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const fs::path& 
       config.threads,
       [&](std::size_t i, const SimFrame& f) {
         const std::size_t global = config.mapping_raw ? i : map_index[i];
-        if (config.mapping_raw) io::write_cloud(out / "map" / "frames" / frame_name(global), f.raw, io::Format::pcd);
-        const bool use = !config.mapping_raw || (next_map < map_index.size() && map_index[next_map] == global);
+        if (config.mapping_raw)
+          io::write_cloud(out / "map" / "frames" / frame_name(global), f.raw, io::Format::pcd);
+        const bool use =
+            !config.mapping_raw || (next_map < map_index.size() && map_index[next_map] == global);
         if (!use) return;
         ++next_map;
         for (std::size_t j = 0; j < f.ref.size(); ++j)
@@ -297,7 +307,9 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const fs::path& 
     std::ofstream t = detail::open_text(out / "map" / "times.txt");
     for (double x : all_times) t << fixed(x, 6) << '\n';
     detail::close_text(t, out / "map" / "times.txt");
-    detail::write_imu(out / "map" / "imu.csv", simulate_imu(mtraj, ImuConfig{}, true, stream_seed(config.seed, "mapping_imu")));
+    detail::write_imu(
+        out / "map" / "imu.csv",
+        simulate_imu(mtraj, ImuConfig{}, true, stream_seed(config.seed, "mapping_imu")));
   }
   if (progress) progress("map cloud", 0, 1);
   PointCloud map_mapping = map_acc.extract(Eigen::Vector3d::Zero());
@@ -305,11 +317,14 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const fs::path& 
   PointCloud map_grid = map_mapping;
   map_grid.origin = map_origin;
   for (std::size_t i = 0; i < map_grid.size(); ++i)
-    map_grid.points[i] = (M_to_G.apply(map_mapping.points[i].cast<double>()) - map_origin).cast<float>();
+    map_grid.points[i] =
+        (M_to_G.apply(map_mapping.points[i].cast<double>()) - map_origin).cast<float>();
   map_grid.crs.epsg = grid.epsg;
   summary.map_points = map_mapping.size();
-  io::write_cloud(out / "map" / "map_mapping.las", map_mapping, io::Format::las);
-  io::write_cloud(out / "map" / "map_grid.las", map_grid, io::Format::las);
+  io::WriteOptions las12;  // LAS 1.2, point format 0: what survey tools read everywhere
+  las12.las_minor_version = 2;
+  io::write_cloud(out / "map" / "map_mapping.las", map_mapping, io::Format::las, las12);
+  io::write_cloud(out / "map" / "map_grid.las", map_grid, io::Format::las, las12);
   const std::vector<Pose> mposes = resample(mtraj, config.trajectory_rate_hz, T_M_W);
   detail::write_tum(out / "map" / "trajectory_mapping.tum", mposes);
   {
@@ -359,8 +374,9 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const fs::path& 
       std::snprintf(id, sizeof id, "GCP%02d", ++n);
       const double e = rng.normal(0, config.gcp_sigma_m), nn = rng.normal(0, config.gcp_sigma_m),
                    hh = rng.normal(0, config.gcp_sigma_m);
-      g << id << ',' << fixed(pm.x(), 4) << ',' << fixed(pm.y(), 4) << ',' << fixed(pm.z(), 4) << ','
-        << fixed(pg.x() + e, 4) << ',' << fixed(pg.y() + nn, 4) << ',' << fixed(pg.z() + hh, 4) << '\n';
+      g << id << ',' << fixed(pm.x(), 4) << ',' << fixed(pm.y(), 4) << ',' << fixed(pm.z(), 4)
+        << ',' << fixed(pg.x() + e, 4) << ',' << fixed(pg.y() + nn, 4) << ','
+        << fixed(pg.z() + hh, 4) << '\n';
     }
     detail::close_text(g, out / "gcp.csv");
     gcp_json = {{"file", "gcp.csv"},
@@ -383,7 +399,8 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const fs::path& 
     Random srng(stream_seed(sseed, "extras"));
     if (config.dust) {
       DustCloud c;
-      c.centre = point_at(path, 0.6 * plan.length).position + Eigen::Vector3d(0, 0, srng.uniform(1.0, 2.5));
+      c.centre = point_at(path, 0.6 * plan.length).position +
+                 Eigen::Vector3d(0, 0, srng.uniform(1.0, 2.5));
       c.radius_m = srng.uniform(1.0, 1.8);
       c.returns_per_m = srng.uniform(0.1, 0.3);
       sworld.dust.push_back(c);
@@ -403,7 +420,8 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const fs::path& 
       sworld.movers.push_back(person);
       // A vehicle driving away ahead of the scanner, when the drift leaves room.
       const double v0 = plan.to + dir * 8.0, v1 = plan.to + dir * 60.0;
-      const double c0 = std::clamp(v0, 3.0, usable_end(d, 3.5)), c1 = std::clamp(v1, 3.0, usable_end(d, 3.5));
+      const double c0 = std::clamp(v0, 3.0, usable_end(d, 3.5)),
+                   c1 = std::clamp(v1, 3.0, usable_end(d, 3.5));
       if (std::abs(c1 - c0) > 10.0 && si % 2 == 0) {
         MovingObject car;
         car.shape = MovingObject::Shape::vehicle;
@@ -415,7 +433,8 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const fs::path& 
     std::vector<double> times = frame_times(spec, traj);
     if (spec.kind == SensorKind::flash && config.flash_frame_stride > 1) {
       std::vector<double> kept;
-      for (std::size_t i = 0; i < times.size(); i += static_cast<std::size_t>(config.flash_frame_stride))
+      for (std::size_t i = 0; i < times.size();
+           i += static_cast<std::size_t>(config.flash_frame_stride))
         kept.push_back(times[i]);
       times = kept;
     }
@@ -442,6 +461,7 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const fs::path& 
     const std::string cloud_name = std::string("cloud.") + ext;
     io::WriteOptions wo;
     wo.ply_double = false;
+    wo.pcd = io::PcdEncoding::binary_compressed;
     io::write_cloud(dir / cloud_name, local, wo);
     detail::write_tum(dir / "trajectory.tum", resample(traj, config.trajectory_rate_hz, T_S_W));
     if (raw) {
@@ -492,14 +512,15 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const fs::path& 
   json sensors_json = json::object();
   for (const auto& name : config.sensors) {
     const SensorSpec& s = sensor(name);
-    sensors_json[name] = {{"description", s.description},
-                          {"frame_rate_hz", s.frame_rate_hz},
-                          {"rays_per_second", rays_per_second(s)},
-                          {"min_range_m", s.min_range_m},
-                          {"max_range_m", s.max_range_m},
-                          {"range_sigma_m", s.range_sigma_m},
-                          {"dropout_probability", s.dropout_probability},
-                          {"frame_stride", s.kind == SensorKind::flash ? config.flash_frame_stride : 1}};
+    sensors_json[name] = {
+        {"description", s.description},
+        {"frame_rate_hz", s.frame_rate_hz},
+        {"rays_per_second", rays_per_second(s)},
+        {"min_range_m", s.min_range_m},
+        {"max_range_m", s.max_range_m},
+        {"range_sigma_m", s.range_sigma_m},
+        {"dropout_probability", s.dropout_probability},
+        {"frame_stride", s.kind == SensorKind::flash ? config.flash_frame_stride : 1}};
   }
   json manifest;
   manifest["format"] = "adit-sim-manifest";
@@ -510,11 +531,19 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const fs::path& 
                            {"mesh_resolution_m", mesh_config.resolution_m},
                            {"triangles", mine.mesh.size()}};
   manifest["frames"] = {
-      {"mapping", "the mapping run's own frame: origin at its first pose, x along its first heading, z up; metres"},
-      {"grid", "EPSG:32652 WGS 84 / UTM zone 52N easting, northing, ellipsoidal height; grid = mapping_to_grid(mapping)"},
-      {"map", "grid coordinates minus map_origin (the map_grid.las offset); T_map_scan targets this frame"},
-      {"scan", "a section's local frame: its first trajectory pose (sensor x forward, y left, z up)"},
-      {"raw_frame", "a raw frame's points are in the sensor frame at each point's own time (not deskewed)"}};
+      {"mapping",
+       "the mapping run's own frame: origin at its first pose, x along its first heading, z up; "
+       "metres"},
+      {"grid",
+       "EPSG:32652 WGS 84 / UTM zone 52N easting, northing, ellipsoidal height; grid = "
+       "mapping_to_grid(mapping)"},
+      {"map",
+       "grid coordinates minus map_origin (the map_grid.las offset); T_map_scan targets this "
+       "frame"},
+      {"scan",
+       "a section's local frame: its first trajectory pose (sensor x forward, y left, z up)"},
+      {"raw_frame",
+       "a raw frame's points are in the sensor frame at each point's own time (not deskewed)"}};
   manifest["crs"] = {{"epsg", grid.epsg},
                      {"name", grid.crs_name},
                      {"latitude_deg", grid.latitude_deg},
@@ -523,34 +552,40 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const fs::path& 
                      {"point_scale", grid.point_scale},
                      {"elevation_factor", grid.elevation_factor},
                      {"convergence_deg", grid.convergence_deg}};
-  manifest["mapping_to_grid"] = {{"scale", M_to_G.scale},
-                                 {"yaw_rad", M_to_G.yaw_rad},
-                                 {"translation", vec_json(M_to_G.translation)},
-                                 {"matrix", matrix_json(M_to_G.matrix())},
-                                 {"definition", "grid = scale * Rz(yaw_rad) * mapping + translation"}};
+  manifest["mapping_to_grid"] = {
+      {"scale", M_to_G.scale},
+      {"yaw_rad", M_to_G.yaw_rad},
+      {"translation", vec_json(M_to_G.translation)},
+      {"matrix", matrix_json(M_to_G.matrix())},
+      {"definition", "grid = scale * Rz(yaw_rad) * mapping + translation"}};
   manifest["map_origin"] = vec_json(map_origin);
-  manifest["map"] = {{"sensor", config.mapping_sensor},
-                     {"motion", "vehicle"},
-                     {"voxel_m", config.map_voxel_m},
-                     {"points", map_mapping.size()},
-                     {"frame_spacing_m", config.map_frame_spacing_m},
-                     {"frames_used", map_times.size()},
-                     {"frames_total", all_times.size()},
-                     {"route_length_m", summary.mapping_length_m},
-                     {"mapping", {{"cloud", "map/map_mapping.las"}, {"trajectory", "map/trajectory_mapping.tum"}}},
-                     {"grid", {{"cloud", "map/map_grid.las"}, {"trajectory", "map/trajectory_grid.tum"}, {"origin", vec_json(map_origin)}}},
-                     {"frames_dir", config.mapping_raw ? json("map/frames") : json(nullptr)},
-                     {"times", config.mapping_raw ? json("map/times.txt") : json(nullptr)},
-                     {"imu", config.mapping_raw ? json("map/imu.csv") : json(nullptr)}};
+  manifest["map"] = {
+      {"sensor", config.mapping_sensor},
+      {"motion", "vehicle"},
+      {"voxel_m", config.map_voxel_m},
+      {"points", map_mapping.size()},
+      {"frame_spacing_m", config.map_frame_spacing_m},
+      {"frames_used", map_times.size()},
+      {"frames_total", all_times.size()},
+      {"route_length_m", summary.mapping_length_m},
+      {"mapping", {{"cloud", "map/map_mapping.las"}, {"trajectory", "map/trajectory_mapping.tum"}}},
+      {"grid",
+       {{"cloud", "map/map_grid.las"},
+        {"trajectory", "map/trajectory_grid.tum"},
+        {"origin", vec_json(map_origin)}}},
+      {"frames_dir", config.mapping_raw ? json("map/frames") : json(nullptr)},
+      {"times", config.mapping_raw ? json("map/times.txt") : json(nullptr)},
+      {"imu", config.mapping_raw ? json("map/imu.csv") : json(nullptr)}};
   manifest["control_points"] = gcp_json;
   manifest["sensors"] = sensors_json;
   manifest["labels"] = {{"rock", static_cast<int>(PointLabel::rock)},
                         {"infrastructure", static_cast<int>(PointLabel::infrastructure)},
                         {"dust", static_cast<int>(PointLabel::dust)},
                         {"moving", static_cast<int>(PointLabel::moving)}};
-  manifest["imu"] = {{"columns", "t,gx,gy,gz,ax,ay,az"},
-                     {"units", "s, rad/s, m/s^2 (specific force: +9.81 on z at rest), sensor frame"},
-                     {"rate_hz", mmotion.rate_hz}};
+  manifest["imu"] = {
+      {"columns", "t,gx,gy,gz,ax,ay,az"},
+      {"units", "s, rad/s, m/s^2 (specific force: +9.81 on z at rest), sensor frame"},
+      {"rate_hz", mmotion.rate_hz}};
   manifest["sections"] = sections;
   summary.manifest = out / "manifest.json";
   std::ofstream m = detail::open_text(summary.manifest);

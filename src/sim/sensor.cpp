@@ -56,9 +56,12 @@ const SensorSpec& sensor(const std::string& name) {
 
 double rays_per_second(const SensorSpec& s) {
   switch (s.kind) {
-    case SensorKind::spinning_multibeam: return s.beams * s.azimuth_steps * s.frame_rate_hz;
-    case SensorKind::rotating_line: return s.line_points * s.line_rate_hz;
-    case SensorKind::flash: return double(s.columns) * s.rows * s.frame_rate_hz;
+    case SensorKind::spinning_multibeam:
+      return s.beams * s.azimuth_steps * s.frame_rate_hz;
+    case SensorKind::rotating_line:
+      return s.line_points * s.line_rate_hz;
+    case SensorKind::flash:
+      return double(s.columns) * s.rows * s.frame_rate_hz;
   }
   return 0;
 }
@@ -74,10 +77,12 @@ std::vector<SensorRay> frame_rays(const SensorSpec& s, double frame_start_s) {
         // Turning counter-clockwise seen from above, starting behind the sensor.
         const double az = M_PI + 2.0 * M_PI * a / s.azimuth_steps;
         for (int b = 0; b < s.beams; ++b) {
-          const double el = (s.lowest_deg + (s.highest_deg - s.lowest_deg) * b / (s.beams - 1)) * kDeg;
-          const Eigen::Vector3f d(float(std::cos(el) * std::cos(az)), float(std::cos(el) * std::sin(az)),
-                                  float(std::sin(el)));
-          rays.push_back({d, a * step + b * (step / (2.0 * s.beams)), static_cast<std::uint16_t>(b)});
+          const double el =
+              (s.lowest_deg + (s.highest_deg - s.lowest_deg) * b / (s.beams - 1)) * kDeg;
+          const Eigen::Vector3f d(float(std::cos(el) * std::cos(az)),
+                                  float(std::cos(el) * std::sin(az)), float(std::sin(el)));
+          rays.push_back(
+              {d, a * step + b * (step / (2.0 * s.beams)), static_cast<std::uint16_t>(b)});
         }
       }
       break;
@@ -91,7 +96,8 @@ std::vector<SensorRay> frame_rays(const SensorSpec& s, double frame_start_s) {
           const double dt = l * line_period + line_period * p / s.line_points;
           const double head = 2.0 * M_PI * s.rotation_hz * (frame_start_s + dt);
           // In-plane angle from -fov/2 to +fov/2 about the forward axis x.
-          const double alpha = (-0.5 * s.line_fov_deg + s.line_fov_deg * (p + 0.5) / s.line_points) * kDeg;
+          const double alpha =
+              (-0.5 * s.line_fov_deg + s.line_fov_deg * (p + 0.5) / s.line_points) * kDeg;
           const Eigen::Vector3d d(std::cos(alpha), std::sin(alpha) * std::cos(head),
                                   std::sin(alpha) * std::sin(head));
           rays.push_back({d.cast<float>(), dt, static_cast<std::uint16_t>(l)});

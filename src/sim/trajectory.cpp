@@ -43,7 +43,8 @@ std::vector<double> gaussian_smooth(const std::vector<double>& x, double sigma_s
   if (sigma_samples < 0.5) return x;
   const int r = static_cast<int>(std::ceil(3 * sigma_samples));
   std::vector<double> kernel(2 * r + 1);
-  for (int j = -r; j <= r; ++j) kernel[j + r] = std::exp(-0.5 * j * j / (sigma_samples * sigma_samples));
+  for (int j = -r; j <= r; ++j)
+    kernel[j + r] = std::exp(-0.5 * j * j / (sigma_samples * sigma_samples));
   std::vector<double> out(x.size());
   const int n = static_cast<int>(x.size());
   for (int i = 0; i < n; ++i) {
@@ -59,7 +60,9 @@ std::vector<double> gaussian_smooth(const std::vector<double>& x, double sigma_s
 }
 }  // namespace
 
-MotionConfig walking_motion() { return {}; }
+MotionConfig walking_motion() {
+  return {};
+}
 
 MotionConfig vehicle_motion() {
   MotionConfig m;
@@ -115,7 +118,8 @@ Trajectory make_trajectory(const std::vector<std::vector<Eigen::Vector3d>>& legs
                            const MotionConfig& m, double start_time, std::uint64_t seed) {
   if (legs.empty()) throw std::invalid_argument("make_trajectory: no legs");
   if (!(m.speed_mps > 0 && m.accel_mps2 > 0 && m.rate_hz > 0 && m.turn_rate_dps > 0))
-    throw std::invalid_argument("make_trajectory: speed, acceleration, rate and turn rate must be > 0");
+    throw std::invalid_argument(
+        "make_trajectory: speed, acceleration, rate and turn rate must be > 0");
   const double dt = 1.0 / m.rate_hz;
   std::vector<double> x, y, z, yaw, grade, moving;
   const auto push = [&](const Eigen::Vector3d& p, double heading, double g, double v) {
@@ -132,7 +136,8 @@ Trajectory make_trajectory(const std::vector<std::vector<Eigen::Vector3d>>& legs
   };
   for (std::size_t li = 0; li < legs.size(); ++li) {
     if (legs[li].size() < 2 || path_length(legs[li]) < 0.2)
-      throw std::invalid_argument("make_trajectory: leg " + std::to_string(li) + " is shorter than 0.2 m");
+      throw std::invalid_argument("make_trajectory: leg " + std::to_string(li) +
+                                  " is shorter than 0.2 m");
     const std::vector<Eigen::Vector3d> leg = round_corners(legs[li], m.corner_radius_m);
     const double len = path_length(leg);
     double g0 = 0;
@@ -144,7 +149,8 @@ Trajectory make_trajectory(const std::vector<std::vector<Eigen::Vector3d>>& legs
       // Turn in place to the new heading, the short way round.
       double d = std::remainder(h0 - yaw.back(), 2 * M_PI);
       const double last = yaw.back();
-      const int n = static_cast<int>(std::ceil((std::abs(d) / (m.turn_rate_dps * kDeg) + 0.5) / dt));
+      const int n =
+          static_cast<int>(std::ceil((std::abs(d) / (m.turn_rate_dps * kDeg) + 0.5) / dt));
       for (int i = 1; i <= n; ++i) {
         const double f = double(i) / n, e = f * f * (3 - 2 * f);
         push({x.back(), y.back(), z.back()}, last + d * e, grade.back(), 0.0);
@@ -191,8 +197,9 @@ Trajectory make_trajectory(const std::vector<std::vector<Eigen::Vector3d>>& legs
   moving = gaussian_smooth(moving, sigma);
 
   Random rng(stream_seed(seed, "motion"));
-  const double ph[5] = {rng.uniform(0, 2 * M_PI), rng.uniform(0, 2 * M_PI), rng.uniform(0, 2 * M_PI),
-                        rng.uniform(0, 2 * M_PI), rng.uniform(0, 2 * M_PI)};
+  const double ph[5] = {rng.uniform(0, 2 * M_PI), rng.uniform(0, 2 * M_PI),
+                        rng.uniform(0, 2 * M_PI), rng.uniform(0, 2 * M_PI),
+                        rng.uniform(0, 2 * M_PI)};
   std::vector<Pose> samples(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) {
     const double t = i * dt;

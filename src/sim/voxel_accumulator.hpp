@@ -24,7 +24,9 @@ class VoxelAccumulator {
       return;
     }
     const auto q = [&](double v) {
-      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / voxel_)) + (1 << 20)) & 0x1FFFFF;
+      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / voxel_)) +
+                                        (1 << 20)) &
+             0x1FFFFF;
     };
     const std::uint64_t key = (q(p.x()) << 42) | (q(p.y()) << 21) | q(p.z());
     Cell& c = cells_[key];
@@ -60,9 +62,10 @@ class VoxelAccumulator {
   std::size_t size() const { return voxel_ <= 0 ? raw_.size() : cells_.size(); }
 
  private:
-  static constexpr std::uint8_t kLabels[4] = {
-      static_cast<std::uint8_t>(PointLabel::rock), static_cast<std::uint8_t>(PointLabel::infrastructure),
-      static_cast<std::uint8_t>(PointLabel::dust), static_cast<std::uint8_t>(PointLabel::moving)};
+  static constexpr std::uint8_t kLabels[4] = {static_cast<std::uint8_t>(PointLabel::rock),
+                                              static_cast<std::uint8_t>(PointLabel::infrastructure),
+                                              static_cast<std::uint8_t>(PointLabel::dust),
+                                              static_cast<std::uint8_t>(PointLabel::moving)};
   static int slot(std::uint8_t label) {
     for (int i = 0; i < 4; ++i)
       if (kLabels[i] == label) return i;

@@ -366,8 +366,9 @@ TEST(Pcd, HostileTable) {
        "VERSION 0.7\n" + xyz + "COUNT 1 1 99999999999\nWIDTH 1\nDATA binary\n",
        {"COUNT '99999999999'"}},
       {"ascii COUNT beyond the data",
-       "VERSION 0.7\n" + xyz + "COUNT 1 1 16777216\nWIDTH 1\nDATA ascii\n1 2 3\n",
-       {"16777218 values per point"}},
+       "VERSION 0.7\nFIELDS x y z n\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 16777216\nWIDTH "
+       "1\nDATA ascii\n1 2 3\n",
+       {"16777219 values per point"}},
       {"ascii too few values", ascii + "1 2 3\n4 5\n6 7 8\n", {"line 13", "2 values, expected 3"}},
       {"ascii non-number", ascii + "1 2 3\n4 5 6\n7 x8 9\n", {"line 14", "'x8' is not a number"}},
       {"ascii too many lines",

@@ -114,6 +114,11 @@ TEST(MapPackage, RoundTripBitForBit) {
   // The point index was built once, at load.
   const auto nn = m.point_index().nearest(c.points[123]);
   EXPECT_EQ(nn.index, 123);
+  ASSERT_EQ(m.feature_valid().size(), 1000u);
+  EXPECT_EQ(m.feature_index().size(), 1000u);
+  const adit::registration::Features q = c.features.col(321);
+  const auto fnn = m.feature_index().knn(q, 1, -1);
+  EXPECT_EQ(fnn.indices(0, 0), 321);
   // The version id is the whole file's checksum and is deterministic.
   const fs::path p2 = temp_path("roundtrip2.adm");
   write_package(p2, c);

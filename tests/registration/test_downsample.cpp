@@ -5,6 +5,7 @@
 #include <map>
 #include <numeric>
 #include <random>
+#include <set>
 #include <tuple>
 
 #include "adit/registration/downsample.hpp"
@@ -74,10 +75,15 @@ TEST(Downsample, OctreeCellSizeAndNearestToCentreMatchBruteForce) {
     EXPECT_EQ(result.points[k], points[index]);
     ++k;
   }
-  // Every kept point lies in a distinct cell no larger than the stated edge.
-  for (std::size_t a = 1; a < result.points.size(); ++a) {
-    EXPECT_NE(result.indices[a], result.indices[a - 1]);
+  EXPECT_NEAR((result.grid_origin - origin).norm(), 0.0, 1e-9);
+  // The reported grid puts every kept point in its own cell of the stated edge.
+  std::set<std::tuple<int, int, int>> cells;
+  for (const auto& p : result.points) {
+    const Eigen::Vector3d rel = (p.cast<double>() - result.grid_origin) / result.cell_size;
+    cells.insert({int(std::floor(rel.x())), int(std::floor(rel.y())), int(std::floor(rel.z()))});
+    EXPECT_TRUE((rel.array() >= 0.0).all() && (rel.array() < 16.0).all());
   }
+  EXPECT_EQ(cells.size(), result.points.size());
 }
 
 TEST(Downsample, OctreeLevelHalvesCellEdge) {
@@ -145,6 +151,37 @@ TEST(Downsample, IsolatedMistIsRemovedAndWallKept) {
   int raw_mist = 0;
   for (int i : raw.indices) raw_mist += i >= wall;
   EXPECT_GE(raw_mist, 250);  // without removal most mist points become their own voxel
+}
+
+TEST(Downsample, IsolatedCountMatchesBruteForce) {
+  std::mt19937 rng(9);
+  // Clusters of varied density so that counts straddle the threshold.
+  Points points;
+  for (int c = 0; c < 30; ++c) {
+    const Points centre = random_box(rng, 1, {-5.f, -5.f, -5.f}, {5.f, 5.f, 5.f});
+    const float spread = 0.2f + 0.1f * static_cast<float>(c % 10);
+    const Points blob = random_box(rng, 40, centre[0] - Eigen::Vector3f::Constant(spread),
+                                   centre[0] + Eigen::Vector3f::Constant(spread));
+    points.insert(points.end(), blob.begin(), blob.end());
+  }
+  for (const int k : {0, 1, 4, 10}) {
+    adit::registration::IsolatedPointConfig config;
+    config.min_neighbors = k;
+    const auto kept = adit::registration::non_isolated_indices(points, config);
+    std::vector<int> expected;
+    for (int i = 0; i < static_cast<int>(points.size()); ++i) {
+      int count = 0;
+      for (int j = 0; j < static_cast<int>(points.size()); ++j) {
+        count += j != i && (points[j] - points[i]).squaredNorm() < 0.25f;
+      }
+      if (count >= k) expected.push_back(i);
+    }
+    EXPECT_EQ(kept, expected) << "min_neighbors " << k;
+    if (k == 4) {
+      EXPECT_GT(kept.size(), points.size() / 10);  // the threshold really splits the set
+      EXPECT_LT(kept.size(), points.size() * 9 / 10);
+    }
+  }
 }
 
 TEST(Downsample, RejectsBadInput) {

@@ -193,6 +193,42 @@ TEST_F(FeatureMatching, ConcurrentQueriesOnOneIndexAgree) {
   }
 }
 
+TEST_F(FeatureMatching, SerializeRestoreRoundTripAndRefusals) {
+  for (const auto search : {reg::FeatureSearch::approximate, reg::FeatureSearch::exact}) {
+    reg::FeatureIndexConfig config;
+    config.search = search;
+    const reg::FeatureIndex built(map_->features, map_->valid, config);
+    const std::vector<std::uint8_t> bytes = built.serialize();
+    const auto restored = reg::FeatureIndex::restore(map_->features, map_->valid, config, bytes);
+    EXPECT_EQ(restored.size(), built.size());
+    const auto a = built.knn(scan_->features, 3);
+    const auto b = restored.knn(scan_->features, 3);
+    EXPECT_EQ(a.indices, b.indices);  // same trees, same answers
+    EXPECT_EQ(a.squared_distances, b.squared_distances);
+
+    std::vector<std::uint8_t> corrupt = bytes;
+    corrupt[corrupt.size() / 2] ^= 0x5a;
+    EXPECT_THROW(reg::FeatureIndex::restore(map_->features, map_->valid, config, corrupt),
+                 std::invalid_argument);
+    const std::vector<std::uint8_t> truncated(bytes.begin(), bytes.begin() + bytes.size() / 3);
+    EXPECT_THROW(reg::FeatureIndex::restore(map_->features, map_->valid, config, truncated),
+                 std::invalid_argument);
+    Features other = map_->features;
+    other(0, 0) += 1.f;
+    std::vector<std::uint8_t> other_valid = map_->valid;
+    EXPECT_THROW(reg::FeatureIndex::restore(other, map_->valid, config, bytes),
+                 std::invalid_argument);
+    other_valid[0] = other_valid[0] ? 0 : 1;
+    EXPECT_THROW(reg::FeatureIndex::restore(map_->features, other_valid, config, bytes),
+                 std::invalid_argument);
+    reg::FeatureIndexConfig different = config;
+    different.trees = 8;
+    different.leaf_size = 20;
+    EXPECT_THROW(reg::FeatureIndex::restore(map_->features, map_->valid, different, bytes),
+                 std::invalid_argument);
+  }
+}
+
 TEST(FeatureIndexEdges, SmallAndBadInput) {
   Features f = Features::Zero(reg::kFpfhBins, 3);
   f(0, 1) = 1.f, f(1, 2) = 2.f;

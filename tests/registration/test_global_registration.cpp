@@ -37,7 +37,8 @@ TEST(GlobalRegistration, SyntheticDriftRandomTransforms) {
   const int trials = 40;
   int ok = 0;
   for (int t = 0; t < trials; ++t) {
-    const double s = 32.0 + (t % 2 == 0 ? 14.0 : -14.0);
+    // Separations chosen for 60-70% overlap (asserted below).
+    const double s = 32.0 + (t % 2 == 0 ? 11.5 : -15.0);
     const test::Scan world = drift.sample(drift.sensor(s), kRange, kDensity, kNoise, 2000 + t);
     const double ov = overlap(world.points, target_sensor);
     ASSERT_GE(ov, 0.6) << "trial " << t;
@@ -54,7 +55,7 @@ TEST(GlobalRegistration, SyntheticDriftRandomTransforms) {
     ok += good;
     std::printf(
         "trial %2d overlap %.2f: %s err %.3f m %.3f deg, corr %zu, ransac it %lld val %lld,"
-        " fitness %.3f rmse %.3f, ambiguity %.2f, %.2f s\n",
+        " tight %.3f rmse %.3f, ambiguity %.2f, %.2f s\n",
         t, ov, good ? "ok  " : "FAIL", dt, dr, r.correspondences, r.ransac.iterations,
         r.ransac.validations, r.found() ? r.best().refined.fitness : 0.0,
         r.found() ? r.best().refined.inlier_rmse : 0.0, r.ambiguity_ratio,
@@ -89,7 +90,7 @@ TEST(GlobalRegistration, ConvenienceMatchesPreparedAndTimesStages) {
     EXPECT_GT(x, 0.0);
   EXPECT_GE(r.times.total, r.times.ransac + r.times.icp);
   for (std::size_t i = 1; i < r.candidates.size(); ++i)
-    EXPECT_GE(r.candidates[i - 1].refined.fitness, r.candidates[i].refined.fitness);
+    EXPECT_GE(r.candidates[i - 1].tight_fitness, r.candidates[i].tight_fitness);
 }
 
 TEST(GlobalRegistration, RejectsTargetWithoutFeatureIndex) {

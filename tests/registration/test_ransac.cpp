@@ -68,6 +68,12 @@ TEST(Ransac, RecoversPoseFromTenPercentInliers) {
   EXPECT_LE(r.stats.rejected_degenerate + r.stats.rejected_edge_length, r.stats.iterations);
   EXPECT_GE(r.stats.iterations, r.stats.required_iterations);
   EXPECT_LE(r.stats.validations, RansacConfig{}.max_validations);
+  // A floor on the sample count overrides the early stop.
+  RansacConfig floor;
+  floor.min_iterations = 30000;
+  const RansacResult f = ransac(s.source, target, s.corr, floor);
+  EXPECT_GE(f.stats.iterations, 30000);
+  EXPECT_GE(f.stats.required_iterations, 30000);
 }
 
 TEST(Ransac, ReturnsDistinctHypothesesBestFirst) {

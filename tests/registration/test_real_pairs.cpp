@@ -59,7 +59,10 @@ GlobalRegistrationConfig outdoor_config() {
   c.feature_normals.radius = 1.5f;
   c.fpfh.radius = 3.0f;
   c.icp_downsample.voxel_size = 0.25f;
-  c.icp_normals.radius = 0.75f;
+  // Rings of a spinning LiDAR are ~1 m apart at range: smaller normal radii see one ring
+  // (a line) and bias ICP (0.75 m ended 7 cm / 1.1 deg off from 1 m / 10 deg; 1.5 m: 3 cm).
+  c.icp_normals.radius = 1.5f;
+  c.icp_normals.max_neighbors = 50;
   c.num_threads = 2;
   return c;
 }
@@ -159,10 +162,23 @@ TEST(RealPairs, LocusGarageLandsInMap) {
   const GlobalRegistrationResult g = register_prepared(ps, pt, cfg);
   ASSERT_TRUE(g.found());
   const IcpResult& r = g.best().refined;
-  std::printf("locus_garage: rmse %.3f m, fitness %.3f, %zu inliers, corr %zu, ambiguity %.2f\n",
-              r.inlier_rmse, r.fitness, r.num_inliers, g.correspondences, g.ambiguity_ratio);
-  EXPECT_LE(r.inlier_rmse, 0.05);
-  EXPECT_GT(r.fitness, 0.5);
+  // Both clouds are sparse (the map ~0.2 m between points): Eq. 19's RMSE over inliers at
+  // the 0.5 m ICP distance is dominated by the spacing. A last ICP pass at 0.2 m (about the
+  // map's spacing) gives the RMSE of the points that do lie on the map's surfaces.
+  IcpConfig tight = cfg.icp;
+  tight.max_correspondence_distance = 0.2;
+  const IcpResult f =
+      align_icp(ps.icp_points, *pt.icp_point_index, pt.icp_normals, r.T_target_source, tight);
+  std::printf(
+      "locus_garage: at 0.5 m rmse %.3f m fitness %.3f; at 0.2 m rmse %.3f m fitness "
+      "%.3f (%zu inliers); corr %zu, ambiguity %.2f\n",
+      r.inlier_rmse, r.fitness, f.inlier_rmse, f.fitness, f.num_inliers, g.correspondences,
+      g.ambiguity_ratio);
+  EXPECT_GT(r.fitness, 0.8);
+  EXPECT_LE(f.inlier_rmse, 0.05);
+  EXPECT_GT(f.fitness, 0.5);
+  // Lands in the map: nearly every scan point lies within 0.2 m of the map's points.
+  EXPECT_GT(f.fitness, 0.9);
 }
 
 }  // namespace

@@ -105,7 +105,10 @@ std::vector<std::string> validate(const json& value, const json& schema_in, cons
 }
 
 json response_schema(const json& document, const std::string& route, const std::string& method,
-                     int status, const std::string& media_type) {
+                     int status, const std::string& media_type_in) {
+  // Parameters (charset, version) do not select the schema: "text/plain; version=0.0.4".
+  std::string media_type = media_type_in.substr(0, media_type_in.find(';'));
+  while (!media_type.empty() && media_type.back() == ' ') media_type.pop_back();
   const json& paths = document.at("paths");
   if (!paths.contains(route) || !paths[route].contains(method)) return nullptr;
   const json& responses = paths[route][method].at("responses");

@@ -182,3 +182,13 @@ TEST(ServerBinary, SigtermFinishesARequestInProgressThenExits0) {
   EXPECT_NE(raw.find("Connection: close"), std::string::npos) << raw;
   EXPECT_EQ(server.terminate(20), 0) << server.output();
 }
+
+TEST(ServerBinary, ConfigFileNamesMaps) {
+  // Maps come from the config file too (TOML array); a missing package is named.
+  const auto cfg = temp_file("maps.toml", "map = [\"demo=/nonexistent/demo-from-config.adm\"]\n");
+  const auto r =
+      run_command({server_binary(), "--config", cfg.string(), "--listen", "127.0.0.1:0"}, 30);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("/nonexistent/demo-from-config.adm"), std::string::npos) << r.err;
+  std::filesystem::remove(cfg);
+}

@@ -13,7 +13,7 @@ namespace adit::sim {
 namespace {
 
 struct Checked {
-  std::size_t surface = 0, dust = 0, moving = 0;
+  std::size_t surface = 0, dust = 0, moving = 0, recast_missed = 0;
 };
 
 Checked check_frames(const testing::TestWorld& tw, const World& world, const SensorSpec& s,
@@ -23,7 +23,8 @@ Checked check_frames(const testing::TestWorld& tw, const World& world, const Sen
   const auto times = frame_times(s, traj);
   const std::size_t stride = std::max<std::size_t>(1, times.size() / max_frames);
   for (std::size_t fi = 0; fi < times.size(); fi += stride) {
-    const PointCloud f = simulate_frame(world, s, traj, times[fi], FrameEffects{}, stream_seed(5, "t", fi));
+    const PointCloud f =
+        simulate_frame(world, s, traj, times[fi], FrameEffects{}, stream_seed(5, "t", fi));
     EXPECT_EQ(f.time.size(), f.size());
     EXPECT_EQ(f.ring.size(), f.size());
     EXPECT_EQ(f.classification.size(), f.size());
@@ -35,23 +36,29 @@ Checked check_frames(const testing::TestWorld& tw, const World& world, const Sen
       const Eigen::Vector3d pw = p.orientation * f.points[i].cast<double>() + p.position;
       const Eigen::Vector3d ray = pw - p.position;
       const double range = ray.norm();
-      const RayHit h = tw.caster->cast(p.position.cast<float>(), ray.normalized().cast<float>(), 0, 1000);
+      const RayHit h =
+          tw.caster->cast(p.position.cast<float>(), ray.normalized().cast<float>(), 0, 1000);
       const auto label = static_cast<PointLabel>(f.classification[i]);
       if (label == PointLabel::rock || label == PointLabel::infrastructure) {
-        ASSERT_TRUE(h.hit);
+        if (!h.hit) {  // the re-cast ray slipped through a crack between triangles
+          ++c.recast_missed;
+          continue;
+        }
         EXPECT_NEAR(range, h.distance, tol) << "frame " << fi << " point " << i;
         EXPECT_EQ(tw.mine.mesh.labels[h.triangle], label);
         ++c.surface;
       } else if (label == PointLabel::dust) {
         bool inside = false;
-        for (const auto& d : world.dust)
-          inside |= (pw - d.centre).norm() <= d.radius_m + tol;
+        for (const auto& d : world.dust) inside |= (pw - d.centre).norm() <= d.radius_m + tol;
         EXPECT_TRUE(inside) << "dust point outside every dust cloud";
-        if (h.hit) EXPECT_LE(range, h.distance + tol);
+        if (h.hit) {
+          EXPECT_LE(range, h.distance + tol);
+        }
         ++c.dust;
       } else if (label == PointLabel::moving) {
         double best = 1e9;
-        for (const auto& m : world.movers) best = std::min(best, std::abs(m.surface_distance(pw, t)));
+        for (const auto& m : world.movers)
+          best = std::min(best, std::abs(m.surface_distance(pw, t)));
         EXPECT_LE(best, tol) << "moving point off every moving object";
         ++c.moving;
       } else {
@@ -91,6 +98,7 @@ TEST(Frames, PointsLieOnTheirModels) {
     const Trajectory traj = make_trajectory({path}, m, 0.0, 9);
     const Checked c = check_frames(tw, world, s, traj, name == "ipad" ? 30 : 8);
     EXPECT_GT(c.surface, 1000u) << name;
+    EXPECT_LE(c.recast_missed * 1000, c.surface) << name;
     total.dust += c.dust;
     total.moving += c.moving;
   }
@@ -114,7 +122,8 @@ TEST(Frames, MotionDistortsRawFrames) {
   double max_shift = 0;
   for (std::size_t i = 0; i < f.size(); ++i) {
     const Pose p = traj.at(f.time[i]);
-    const Eigen::Vector3d deskewed = T0inv * (p.orientation * f.points[i].cast<double>() + p.position);
+    const Eigen::Vector3d deskewed =
+        T0inv * (p.orientation * f.points[i].cast<double>() + p.position);
     max_shift = std::max(max_shift, (deskewed - f.points[i].cast<double>()).norm());
   }
   EXPECT_GT(max_shift, 0.3);  // 5 m/s over a 0.1 s sweep: ~0.5 m

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -94,7 +96,8 @@ std::vector<double> nn_distances(const PointCloud& map, const std::vector<Eigen:
       for (int dy = -1; dy <= 1; ++dy)
         for (int dz = -1; dz <= 1; ++dz) {
           const auto r = grid.equal_range(key(q + cell * Eigen::Vector3d(dx, dy, dz)));
-          for (auto it = r.first; it != r.second; ++it) best = std::min(best, (it->second - q).norm());
+          for (auto it = r.first; it != r.second; ++it)
+            best = std::min(best, (it->second - q).norm());
         }
     out.push_back(best);
   }
@@ -124,7 +127,8 @@ void check_scenario(const fs::path& root, double z_span_min) {
     ASSERT_GT(local.size(), 100u) << s["id"];
     std::vector<Eigen::Vector3d> q;
     for (std::size_t i = 0; i < local.size(); i += 7) {
-      if (local.has_classification() && local.classification[i] != std::uint8_t(PointLabel::rock)) continue;
+      if (local.has_classification() && local.classification[i] != std::uint8_t(PointLabel::rock))
+        continue;
       q.push_back((T * local.absolute(i).homogeneous()).head<3>());
     }
     const auto d = nn_distances(map_frame, q);

@@ -25,7 +25,8 @@ TEST(Sensors, Vlp16MatchesDataSheet) {
   const auto rays = frame_rays(s, 0.0);
   ASSERT_EQ(rays.size(), 16u * 1800u);  // one 0.1 s sweep
   std::set<long> elevations;
-  for (const auto& r : rays) elevations.insert(std::lround(std::asin(r.direction.z()) / kDeg * 100));
+  for (const auto& r : rays)
+    elevations.insert(std::lround(std::asin(r.direction.z()) / kDeg * 100));
   ASSERT_EQ(elevations.size(), 16u);
   long expected = -1500;
   for (long e : elevations) {
@@ -35,9 +36,11 @@ TEST(Sensors, Vlp16MatchesDataSheet) {
   // Consecutive firings of one beam are 0.2 deg apart in azimuth and 1/18000 s apart.
   const auto& a = rays[0];
   const auto& b = rays[16];
-  const double daz = std::acos(std::clamp(
-      double(Eigen::Vector2f(a.direction.x(), a.direction.y()).normalized().dot(
-          Eigen::Vector2f(b.direction.x(), b.direction.y()).normalized())), -1.0, 1.0));
+  const double daz = std::acos(
+      std::clamp(double(Eigen::Vector2f(a.direction.x(), a.direction.y())
+                            .normalized()
+                            .dot(Eigen::Vector2f(b.direction.x(), b.direction.y()).normalized())),
+                 -1.0, 1.0));
   EXPECT_NEAR(daz / kDeg, 0.2, 1e-3);
   EXPECT_NEAR(b.time_offset_s - a.time_offset_s, 0.1 / 1800, 1e-9);
   EXPECT_LT(rays.back().time_offset_s, 0.1);
@@ -77,7 +80,8 @@ TEST(Sensors, IpadMatchesPublishedFigures) {
   const auto rays = frame_rays(s, 0.0);
   ASSERT_EQ(rays.size(), 256u * 192u);
   double max_off_axis = 0;
-  for (const auto& r : rays) max_off_axis = std::max(max_off_axis, std::acos(double(r.direction.x())));
+  for (const auto& r : rays)
+    max_off_axis = std::max(max_off_axis, std::acos(double(r.direction.x())));
   EXPECT_LT(max_off_axis / kDeg, 45.0);  // narrow: well inside a hemisphere
   EXPECT_GT(max_off_axis / kDeg, 30.0);
 }
@@ -110,8 +114,12 @@ TEST(Sensors, ReturnsWithinRangeInDrift) {
     EXPECT_GT(share, 1.0 - s.dropout_probability - 0.03) << name;
     EXPECT_LE(f.size(), in_range) << name;
     for (const auto& p : f.points) EXPECT_LE(p.norm(), max_rated + 0.1) << name;
-    if (name == "vlp16") EXPECT_GT(double(f.size()) / (16 * 1800), 0.95);
-    if (name == "ipad") EXPECT_GT(beyond, 0u);  // looking along a drift, 5 m is short
+    if (name == "vlp16") {
+      EXPECT_GT(double(f.size()) / (16 * 1800), 0.95);
+    }
+    if (name == "ipad") {
+      EXPECT_GT(beyond, 0u);  // looking along a drift, 5 m is short
+    }
   }
 }
 

@@ -76,7 +76,8 @@ TEST(Imu, NoiseAndBiasAsConfigured) {
   }
   const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
   EXPECT_NEAR(mean, noisy.gyro_bias0.x(), 4 * sd / std::sqrt(double(n)) + 1e-4);
-  EXPECT_NEAR(sd, c.gyro_noise_density * std::sqrt(t.rate_hz()), 0.3 * c.gyro_noise_density * std::sqrt(t.rate_hz()));
+  EXPECT_NEAR(sd, c.gyro_noise_density * std::sqrt(t.rate_hz()),
+              0.3 * c.gyro_noise_density * std::sqrt(t.rate_hz()));
 }
 
 }  // namespace

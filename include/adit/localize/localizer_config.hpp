@@ -53,7 +53,25 @@ struct LocalizerConfig {
   /// ICP in stages of shrinking correspondence distance (m).
   double icp_coarse_distance = 1.0;
   double icp_fine_distance = 0.3;
-  registration::IcpConfig icp;
+  registration::IcpConfig icp = [] {
+    registration::IcpConfig c;
+    c.num_threads = 2;
+    return c;
+  }();
+  /// Fine ICP and full verification only for the best coarse candidates: at most this many,
+  /// and only those scoring at least this share of the best coarse score.
+  /// Measured on the intersection preset: ranking by the coarse score and refining only the
+  /// best 6 lost the true pose of handheld scans, so by default every candidate is refined.
+  int max_fine_hypotheses = 12;
+  double fine_score_ratio = 0.0;
+  /// Ranking after coarse ICP: looser than the final verification, since coarse ICP on
+  /// 0.5 m voxels stops a few centimetres to decimetres from the optimum.
+  VerificationConfig coarse_verification = [] {
+    VerificationConfig c;
+    c.distance = 0.3;
+    c.normal_angle_deg = 45.0;
+    return c;
+  }();
   /// Hypotheses closer than this after ICP are one (m, deg).
   double merge_translation = 0.5;
   double merge_rotation_deg = 5.0;

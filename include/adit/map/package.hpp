@@ -28,6 +28,7 @@
 
 #include "adit/geo/crs.hpp"
 #include "adit/map/zones.hpp"
+#include "adit/registration/feature_matching.hpp"
 #include "adit/registration/point_index.hpp"
 #include "adit/registration/types.hpp"
 
@@ -73,8 +74,10 @@ struct SectionInfo {
 };
 
 struct LoadOptions {
-  bool build_point_index = true;  ///< the 3-D kd-tree over the points
-  bool load_occupancy = true;     ///< deserialize the OctoMap (when the package has one)
+  bool build_point_index = true;    ///< the 3-D kd-tree over the points
+  bool build_feature_index = true;  ///< the FPFH index (registration::FeatureIndex)
+  registration::FeatureIndexConfig feature_index;
+  bool load_occupancy = true;  ///< deserialize the OctoMap (when the package has one)
 };
 
 enum class Occupancy : std::uint8_t { unknown, free, occupied };
@@ -120,6 +123,11 @@ class MapPackage {
 
   /// The 3-D index over points(); throws std::logic_error when not built.
   const registration::PointIndex& point_index() const;
+  /// The FPFH index over features() (valid descriptors only, see FeatureIndex); throws
+  /// std::logic_error when not built.
+  const registration::FeatureIndex& feature_index() const;
+  /// 1 where the descriptor is valid (not all zero), per point.
+  const std::vector<std::uint8_t>& feature_valid() const;
 
   const std::string& header_json() const;  ///< the JSON header, as stored
   const std::vector<SectionInfo>& sections() const;

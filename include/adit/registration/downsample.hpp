@@ -1,7 +1,8 @@
 #pragma once
 // Downsampling: isolated-point (mist/dust) removal, then one point per occupied cell.
 //
-// Cells are either the leaves of an octree at level L over the cloud's bounding cube
+// Cells are either the leaves of an octree at level L over the bounding cube of the
+// points left after isolated-point removal
 // (Baek et al., Sensors 2022: cell edge = cube edge / 2^L) or voxels of a given edge on a
 // grid anchored at the frame's origin (so two clouds in one frame share the grid). In
 // each occupied cell the point nearest the cell's centre is kept (ties: lowest index).

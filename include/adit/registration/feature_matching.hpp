@@ -13,8 +13,12 @@
 // approximate indices built from the same features may return slightly different
 // neighbours; one built index always answers the same query the same way.
 //
-// Persistence: the index is not serialised; it is rebuilt from the stored descriptors at
-// load (bench/features measures the build time for 1e5 features).
+// Persistence: serialize() returns the index structure (FLANN's own LZ4-compressed format
+// behind a header with the config, the row count and FNV-1a checksums of the indexed
+// descriptors and of the payload), without the descriptors themselves; restore() rebuilds
+// the index from the same descriptors, flags and config plus those bytes, and refuses
+// other descriptors or corrupt bytes. bench/features times build vs restore for 1e5
+// features (the map package's <= 0.5 s load budget).
 
 #include <cstdint>
 #include <memory>
@@ -65,6 +69,18 @@ class FeatureIndex {
   FeatureIndex(const FeatureIndex&) = delete;
   FeatureIndex& operator=(const FeatureIndex&) = delete;
 
+  /// Restores an index saved by serialize() over the same features, flags and config.
+  /// Throws std::invalid_argument when the bytes are truncated, corrupt or belong to
+  /// other descriptors or another config.
+  static FeatureIndex restore(const Features& features, const std::vector<std::uint8_t>& valid,
+                              const FeatureIndexConfig& config,
+                              const std::vector<std::uint8_t>& serialized);
+
+  /// The index structure as bytes (see the file comment); small next to the descriptors.
+  /// Queries may run meanwhile; two serialize() calls on one index may not (FLANN sets a
+  /// parameter of the exact index while saving).
+  std::vector<std::uint8_t> serialize() const;
+
   std::size_t size() const;  ///< number of indexed (valid) features
   const FeatureIndexConfig& config() const;
 
@@ -79,6 +95,8 @@ class FeatureIndex {
                         const MatchConfig& config = {}) const;
 
  private:
+  FeatureIndex(const Features& features, const std::vector<std::uint8_t>& valid,
+               const FeatureIndexConfig& config, const std::vector<std::uint8_t>* restored);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -45,9 +45,24 @@ struct GlobalRegistrationConfig {
     return c;
   }();
   InteriorConfig interior;  ///< normal orientation when a cloud has no viewpoints
-  IcpConfig icp;
-  int refine_hypotheses = 3;  ///< RANSAC hypotheses refined by ICP (best first)
-  int num_threads = 1;        ///< for RANSAC, ICP, matching and FPFH
+  IcpConfig icp = [] {
+    IcpConfig c;
+    c.max_iterations = 50;
+    return c;
+  }();
+  /// RANSAC hypotheses refined by ICP (best first). In a drift of constant curvature and
+  /// grade, slides along the drift are near-symmetries that score as well as the truth at
+  /// RANSAC's 0.5 m validation distance, so several are refined and ranked tightly.
+  int refine_hypotheses = 8;
+  /// A first, wider ICP pass (m, 0 = none) before `icp`, so that RANSAC hypotheses up to
+  /// about a metre off still reach the fine basin.
+  double icp_coarse_distance = 1.5;
+  int icp_coarse_iterations = 15;
+  /// Final ranking: share of the source's ICP points whose nearest target point (within the
+  /// ICP distance) lies within this point-to-plane distance (m; ~2.5 sigma of the noise).
+  /// NOTES.md: near the noise level the geometry separates the truth from look-alikes.
+  double score_plane_distance = 0.05;
+  int num_threads = 1;  ///< for RANSAC, ICP, matching and FPFH
 };
 
 /// Seconds spent in each stage.
@@ -78,14 +93,16 @@ PreparedCloud prepare_cloud(const Points& points, const Viewpoints& viewpoints,
                             bool build_feature_index, const GlobalRegistrationConfig& config);
 
 struct RegistrationCandidate {
-  Hypothesis coarse;  ///< RANSAC's hypothesis (scores at the feature scale)
-  IcpResult refined;  ///< ICP from it, on the ICP-scale points
+  Hypothesis coarse;           ///< RANSAC's hypothesis (scores at the feature scale)
+  IcpResult refined;           ///< ICP from it, on the ICP-scale points
+  double tight_fitness = 0.0;  ///< share of source points within score_plane_distance
 };
 
 struct GlobalRegistrationResult {
-  /// Refined candidates, best first (ICP fitness, then inlier RMSE), pairwise distinct.
+  /// Refined candidates, best first (tight_fitness, then ICP inlier RMSE), pairwise distinct.
   std::vector<RegistrationCandidate> candidates;
-  /// fitness of the second candidate / the first (0 when there is one): near 1 = ambiguous.
+  /// tight_fitness of the second candidate / the first (0 when there is one): near 1 =
+  /// ambiguous.
   double ambiguity_ratio = 0.0;
   RansacStats ransac;
   std::size_t correspondences = 0;

@@ -33,6 +33,10 @@ struct RansacConfig {
   double inlier_distance = 2.5;    ///< m, |T s - t| for a correspondence to be an inlier
   double confidence = 0.999;       ///< p in N = log(1 - p) / log(1 - w^n)
   int max_iterations = 1'000'000;  ///< cap on samples drawn
+  /// Floor on samples drawn. In drifts, look-alike poses (slides along a curve) collect
+  /// more correspondence inliers at 2.5 m than the truth, so N from the best inlier ratio
+  /// stops too early; the global pipeline raises this.
+  int min_iterations = 0;
   /// Hypotheses passing the cheap checks are refitted on their correspondence inliers (at
   /// inlier_distance, then half of it) before validation.
   /// Full-cloud validation: a source point is an inlier when a target point lies within

@@ -25,11 +25,11 @@ struct GridPlacement {
   std::string crs_name = "WGS 84 / UTM zone 52N";
   double latitude_deg = 0, longitude_deg = 0;  ///< of the mine frame's origin
   double ellipsoidal_height_m = 0;             ///< of the mine frame's origin
-  double point_scale = 1;       ///< the projection's scale at the mine
-  double elevation_factor = 1;  ///< R / (R + h), R = 6,371,000 m
-  double convergence_deg = 0;   ///< meridian convergence at the mine
-  double mine_azimuth_deg = 0;  ///< grid bearing of the mine frame's x axis
-  Similarity mine_to_grid;      ///< mine frame -> grid (E, N, H)
+  double point_scale = 1;                      ///< the projection's scale at the mine
+  double elevation_factor = 1;                 ///< R / (R + h), R = 6,371,000 m
+  double convergence_deg = 0;                  ///< meridian convergence at the mine
+  double mine_azimuth_deg = 0;                 ///< grid bearing of the mine frame's x axis
+  Similarity mine_to_grid;                     ///< mine frame -> grid (E, N, H)
 };
 
 /// A placement from the seed: latitude ~37 N, ~80 km west of the central meridian

@@ -51,14 +51,14 @@ struct Drift {
   DriftProfile profile;
   SectionType type = SectionType::regular_drift;
   Infrastructure infra;
-  double relief_scale = 1.0;  ///< multiplies every relief amplitude
-  double roof_relief_scale = 1.0;  ///< extra factor above the springline (irregular ceiling)
-  double overbreak_per_100m = 6.0; ///< overbreak cavities per 100 m of drift
-  double sump_depth_m = 0.0;  ///< floor pit over the last `sump_length_m` when > 0
+  double relief_scale = 1.0;        ///< multiplies every relief amplitude
+  double roof_relief_scale = 1.0;   ///< extra factor above the springline (irregular ceiling)
+  double overbreak_per_100m = 6.0;  ///< overbreak cavities per 100 m of drift
+  double sump_depth_m = 0.0;        ///< floor pit over the last `sump_length_m` when > 0
   double sump_length_m = 8.0;
-  int parent = -1;            ///< drift whose centerline this one starts on
-  bool in_map = true;         ///< false: a negative drift, never visited by the mapping run
-  bool cap_end = true;        ///< dead-end face at the end (false when it runs into a drift)
+  int parent = -1;                ///< drift whose centerline this one starts on
+  bool in_map = true;             ///< false: a negative drift, never visited by the mapping run
+  bool cap_end = true;            ///< dead-end face at the end (false when it runs into a drift)
   std::uint64_t relief_seed = 0;  ///< twin drifts share it (with `relief_shift`)
   Eigen::Vector3d relief_shift = Eigen::Vector3d::Zero();  ///< noise sampled at p - shift
 

@@ -3,6 +3,7 @@
 // with what it is and which drift it belongs to. Mine frame coordinates, metres.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <vector>
 
@@ -13,7 +14,7 @@ namespace adit::sim {
 struct TriangleMesh {
   std::vector<Eigen::Vector3f> vertices;
   std::vector<Eigen::Vector3i> triangles;
-  std::vector<PointLabel> labels;      ///< per triangle: rock or infrastructure
+  std::vector<PointLabel> labels;       ///< per triangle: rock or infrastructure
   std::vector<std::int32_t> drift_ids;  ///< per triangle: index into MineLayout::drifts
 
   std::size_t size() const { return triangles.size(); }
@@ -34,7 +35,7 @@ void add_box(TriangleMesh& mesh, const Eigen::Vector3d& centre, const Eigen::Mat
              PointLabel label, int drift);
 
 /// Appends a tube of `radius` with `sides` facets around the polyline `path` (open ends).
-void add_tube(TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& path, double radius, int sides,
-              PointLabel label, int drift);
+void add_tube(TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& path, double radius,
+              int sides, PointLabel label, int drift);
 
 }  // namespace adit::sim

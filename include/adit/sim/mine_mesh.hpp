@@ -14,7 +14,7 @@ struct ReliefConfig {
   /// Value-noise octaves: wavelength (m) and amplitude (m) along the surface normal.
   double wavelengths_m[4] = {2.0, 0.8, 0.3, 0.1};
   double amplitudes_m[4] = {0.16, 0.07, 0.03, 0.01};
-  double floor_factor = 0.25;              ///< floors are smoother (mucked and graded)
+  double floor_factor = 0.25;                ///< floors are smoother (mucked and graded)
   double overbreak_depth_m[2] = {0.3, 0.9};  ///< min, max cavity depth
   double overbreak_radius_m[2] = {0.7, 1.8};
 };

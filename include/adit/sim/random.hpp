@@ -20,7 +20,8 @@ inline std::uint64_t mix64(std::uint64_t x) {
 }
 
 /// A seed for the stream `name`/`index` of scenario `seed` (FNV-1a of the name, mixed).
-inline std::uint64_t stream_seed(std::uint64_t seed, std::string_view name, std::uint64_t index = 0) {
+inline std::uint64_t stream_seed(std::uint64_t seed, std::string_view name,
+                                 std::uint64_t index = 0) {
   std::uint64_t h = 1469598103934665603ull;
   for (char c : name) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
   return mix64(mix64(seed ^ h) + index);

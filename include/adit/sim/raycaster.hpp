@@ -11,8 +11,8 @@ namespace adit::sim {
 
 struct RayHit {
   bool hit = false;
-  float distance = 0.0f;       ///< along the unit direction, m
-  std::uint32_t triangle = 0;  ///< index into the mesh's triangles
+  float distance = 0.0f;                             ///< along the unit direction, m
+  std::uint32_t triangle = 0;                        ///< index into the mesh's triangles
   Eigen::Vector3f normal = Eigen::Vector3f::Zero();  ///< unit geometric normal, facing the ray
 };
 

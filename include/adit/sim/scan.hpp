@@ -25,7 +25,7 @@ struct World {
 };
 
 struct FrameEffects {
-  bool noise = true;     ///< range noise and dropouts (off: exact ranges, for checks)
+  bool noise = true;  ///< range noise and dropouts (off: exact ranges, for checks)
   bool dust = true;
   bool movers = true;
 };

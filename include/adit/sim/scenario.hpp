@@ -37,7 +37,7 @@ struct ScenarioConfig {
   double local_voxel_m = 0.05;  ///< local cloud spacing (0 keeps every point)
   /// Which sections get raw frames and IMU: "all", "none", or a section id.
   std::string raw_frames = "all";
-  int flash_frame_stride = 6;   ///< flash sensor: keep every n-th frame (60 Hz -> 10 Hz)
+  int flash_frame_stride = 6;      ///< flash sensor: keep every n-th frame (60 Hz -> 10 Hz)
   double trajectory_rate_hz = 20;  ///< section and mapping TUM pose rate
   int gcp_count = 12;
   double gcp_sigma_m = 0.015;  ///< survey noise per grid axis
@@ -47,7 +47,8 @@ struct ScenarioConfig {
 };
 
 /// Called from the calling thread between steps: stage name, done, total.
-using ProgressFn = std::function<void(const std::string& stage, std::size_t done, std::size_t total)>;
+using ProgressFn =
+    std::function<void(const std::string& stage, std::size_t done, std::size_t total)>;
 
 struct ScenarioSummary {
   std::filesystem::path manifest;
@@ -64,6 +65,7 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const std::files
                                   const ProgressFn& progress = {});
 
 /// The mapping run's route: legs through every in-map drift (branches out and back).
-std::vector<std::vector<Eigen::Vector3d>> mapping_route(const MineLayout& layout, double end_margin_m);
+std::vector<std::vector<Eigen::Vector3d>> mapping_route(const MineLayout& layout,
+                                                        double end_margin_m);
 
 }  // namespace adit::sim

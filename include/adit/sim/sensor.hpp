@@ -18,9 +18,9 @@ struct SensorSpec {
   double frame_rate_hz = 10.0;  ///< frames written per second
   double min_range_m = 0.3;
   double max_range_m = 100.0;
-  double range_sigma_m = 0.02;       ///< Gaussian range noise, 1 sigma
-  double dropout_probability = 0.01; ///< random missing returns
-  double grazing_cos = 0.05;         ///< below this |cos(incidence)| a return is lost
+  double range_sigma_m = 0.02;        ///< Gaussian range noise, 1 sigma
+  double dropout_probability = 0.01;  ///< random missing returns
+  double grazing_cos = 0.05;          ///< below this |cos(incidence)| a return is lost
   // spinning_multibeam: rings at elevations [lowest, highest], `azimuth_steps` per turn
   int beams = 16;
   double lowest_deg = -15.0, highest_deg = 15.0;

@@ -11,16 +11,16 @@
 namespace adit::sim {
 
 struct MotionConfig {
-  double speed_mps = 1.2;        ///< cruise speed
-  double accel_mps2 = 0.5;       ///< start/stop acceleration
-  double height_m = 1.4;         ///< sensor above the floor centre
-  double pitch_follow = 0.5;     ///< share of the path's slope the sensor pitches with
-  double sway_m = 0.03;          ///< lateral sway amplitude (at half the step rate)
-  double bob_m = 0.02;           ///< vertical bob amplitude (at the step rate)
-  double step_hz = 1.8;          ///< steps per second (0 for a vehicle)
-  double sway_yaw_deg = 2.0;     ///< yaw wobble amplitude
-  double sway_roll_deg = 1.0;    ///< roll wobble amplitude
-  double look_sweep_deg = 0.0;   ///< slow left-right look sweep amplitude (handheld flash)
+  double speed_mps = 1.2;       ///< cruise speed
+  double accel_mps2 = 0.5;      ///< start/stop acceleration
+  double height_m = 1.4;        ///< sensor above the floor centre
+  double pitch_follow = 0.5;    ///< share of the path's slope the sensor pitches with
+  double sway_m = 0.03;         ///< lateral sway amplitude (at half the step rate)
+  double bob_m = 0.02;          ///< vertical bob amplitude (at the step rate)
+  double step_hz = 1.8;         ///< steps per second (0 for a vehicle)
+  double sway_yaw_deg = 2.0;    ///< yaw wobble amplitude
+  double sway_roll_deg = 1.0;   ///< roll wobble amplitude
+  double look_sweep_deg = 0.0;  ///< slow left-right look sweep amplitude (handheld flash)
   double look_sweep_hz = 0.12;
   double look_pitch_deg = 0.0;   ///< constant pitch up (+) of the sensor
   double turn_rate_dps = 40.0;   ///< in-place turns between legs

@@ -1,0 +1,32 @@
+#pragma once
+// IMU samples and their integration between two times (gyro for rotation, accelerometer
+// rotated into the odometry frame for the velocity and position increments).
+
+#include <Eigen/Geometry>
+#include <vector>
+
+namespace adit::slam {
+
+struct ImuSample {
+  double t = 0;                                    ///< s
+  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();   ///< rad/s, body frame
+  Eigen::Vector3d accel = Eigen::Vector3d::Zero();  ///< m/s^2 specific force, body frame
+};
+
+/// Increments over [t0, t1], starting at orientation R0 (odometry frame <- body), with
+/// the gyro bias removed; gravity and the accelerometer bias are NOT removed here
+/// (the motion filter estimates them as one world-frame correction).
+struct ImuIncrement {
+  Eigen::Matrix3d R1 = Eigen::Matrix3d::Identity();  ///< orientation at t1
+  Eigen::Vector3d dv = Eigen::Vector3d::Zero();  ///< sum of R f dt, m/s (odometry frame)
+  Eigen::Vector3d dp = Eigen::Vector3d::Zero();  ///< double integral of R f, m
+  Eigen::Vector3d mean_gyro = Eigen::Vector3d::Zero();  ///< rad/s, bias removed
+  int samples = 0;                                      ///< samples that fell in [t0, t1]
+};
+
+/// Samples must be sorted by time. Piecewise-constant integration (each sample holds until
+/// the next one); outside the samples' span the nearest sample is held.
+ImuIncrement integrate_imu(const std::vector<ImuSample>& samples, double t0, double t1,
+                           const Eigen::Matrix3d& R0, const Eigen::Vector3d& gyro_bias);
+
+}  // namespace adit::slam

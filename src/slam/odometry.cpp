@@ -1,0 +1,234 @@
+#include "adit/slam/odometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+#include "adit/registration/downsample.hpp"
+#include "adit/slam/deskew.hpp"
+
+namespace adit::slam {
+namespace {
+
+Eigen::Vector3d log_so3(const Eigen::Matrix3d& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.axis() * aa.angle();
+}
+
+Eigen::Matrix3d exp_so3(const Eigen::Vector3d& w) {
+  const double a = w.norm();
+  if (a < 1e-12) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(a, w / a).toRotationMatrix();
+}
+
+std::vector<Eigen::Vector3d> voxelize(const std::vector<Eigen::Vector3d>& pts, double voxel) {
+  registration::Points f(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) f[i] = pts[i].cast<float>();
+  registration::DownsampleConfig dc;
+  dc.voxel_size = static_cast<float>(voxel);
+  dc.isolated.enabled = false;
+  const auto r = registration::downsample(f, dc);
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(r.indices.size());
+  for (int i : r.indices) out.push_back(pts[static_cast<std::size_t>(i)]);
+  return out;
+}
+
+void validate(const OdometryConfig& c) {
+  if (!(c.min_range >= 0 && c.max_range > c.min_range))
+    throw std::invalid_argument("Odometry: need 0 <= min_range < max_range");
+  if (!(c.map_voxel_ratio > 0 && c.source_voxel_ratio > 0))
+    throw std::invalid_argument("Odometry: voxel ratios must be positive");
+  if (!(c.initial_threshold > 0 && c.min_threshold > 0 && c.min_threshold <= c.initial_threshold))
+    throw std::invalid_argument("Odometry: need 0 < min_threshold <= initial_threshold");
+  if (!(c.measurement_inflation > 0 && c.weak_variance > 0 && c.threshold_range > 0))
+    throw std::invalid_argument("Odometry: measurement_inflation, weak_variance, threshold_range must be > 0");
+  if (!(c.gyro_bias_gain >= 0 && c.gyro_bias_gain < 1))
+    throw std::invalid_argument("Odometry: gyro_bias_gain must be in [0, 1)");
+}
+
+}  // namespace
+
+Odometry::Odometry(const OdometryConfig& config, std::vector<ImuSample> imu)
+    : config_(config), imu_(std::move(imu)), map_(config.map) {
+  validate(config_);
+  for (std::size_t i = 1; i < imu_.size(); ++i)
+    if (imu_[i].t < imu_[i - 1].t)
+      throw std::invalid_argument("Odometry: IMU sample " + std::to_string(i) + " goes back in time");
+}
+
+double Odometry::threshold() const {
+  if (deviation_count_ == 0) return config_.initial_threshold;
+  const double sigma = std::sqrt(deviation_sq_sum_ / deviation_count_);
+  return std::clamp(3.0 * sigma, config_.min_threshold, config_.initial_threshold);
+}
+
+const OdometryFrame& Odometry::process(const PointCloud& frame, double t) {
+  if (!frames_.empty() && !(t > frames_.back().t))
+    throw std::invalid_argument("Odometry: frame time " + std::to_string(t) + " does not increase");
+  check_consistent(frame);
+  // 1. Points within range, with their times.
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<double> times;
+  pts.reserve(frame.size());
+  double offset = 0;
+  if (frame.has_time()) {
+    std::vector<double> tt(frame.time);
+    std::nth_element(tt.begin(), tt.begin() + static_cast<long>(tt.size() / 2), tt.end());
+    const double median = tt.empty() ? t : tt[tt.size() / 2];
+    offset = std::abs(median - t) < 1.0 ? 0.0 : t;
+  }
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    const Eigen::Vector3d p = frame.absolute(i);
+    const double r = p.norm();
+    if (!p.allFinite() || r < config_.min_range || r > config_.max_range) continue;
+    pts.push_back(p);
+    if (frame.has_time()) times.push_back(frame.time[i] + offset);
+  }
+  OdometryFrame out;
+  out.t = t;
+  const bool first = frames_.empty();
+  const double dt = first ? 0.0 : t - frames_.back().t;
+  if (!first) frame_period_ = dt;
+  // 2. Prediction.
+  Eigen::Isometry3d T_prev = first ? Eigen::Isometry3d::Identity() : frames_.back().T_odom_sensor;
+  Eigen::Matrix3d R_pred = T_prev.linear();
+  const Eigen::Vector3d w_frame = angular_rate_;
+  if (first) {
+    Eigen::Vector3d c0 = Eigen::Vector3d::Zero();
+    if (has_imu()) {
+      // Gravity as the mean specific force over the first 0.2 s (the filter refines it).
+      Eigen::Vector3d f = Eigen::Vector3d::Zero();
+      int n = 0;
+      for (const auto& s : imu_)
+        if (s.t >= t - 0.05 && s.t <= t + 0.2) f += s.accel, ++n;
+      if (n == 0) f = imu_.front().accel, n = 1;
+      c0 = -f / n;
+    }
+    filter_.emplace(config_.motion, has_imu(), Eigen::Vector3d::Zero(), c0);
+  } else if (has_imu()) {
+    const ImuIncrement inc = integrate_imu(imu_, frames_.back().t, t, T_prev.linear(), gyro_bias_);
+    R_pred = inc.R1;
+    filter_->predict(dt, inc.dp, inc.dv);
+  } else {
+    R_pred = T_prev.linear() * exp_so3(angular_rate_ * dt);
+    filter_->predict(dt, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  }
+  Eigen::Isometry3d T_pred = Eigen::Isometry3d::Identity();
+  T_pred.linear() = R_pred;
+  T_pred.translation() = filter_->position();
+  // 3. Deskew to the middle of the sweep with the predicted twist (about the middle, an
+  // error in the twist bends the frame symmetrically instead of turning it, so it does not
+  // feed back into the next twist estimate).
+  Twist tw;
+  tw.angular = w_frame;
+  tw.linear = R_pred.transpose() * filter_->velocity();
+  if (std::getenv("DBG_NOLIN")) tw.linear.setZero();
+  if (std::getenv("DBG_NOANG")) tw.angular.setZero();
+  double t_mid = t;
+  if (config_.deskew && !times.empty()) {
+    const auto [lo, hi] = std::minmax_element(times.begin(), times.end());
+    t_mid = 0.5 * (*lo + *hi);
+    if (has_imu())
+      tw.angular = integrate_imu(imu_, *lo, std::max(*hi, *lo + 1e-3), Eigen::Matrix3d::Identity(), gyro_bias_)
+                       .mean_gyro;
+    pts = deskew(pts, times, t_mid, tw);
+    out.deskewed = true;
+  }
+  last_points_ = pts;
+  const double v = map_.config().voxel_size;
+  std::vector<Eigen::Vector3d> map_pts = voxelize(pts, config_.map_voxel_ratio * v);
+  std::vector<Eigen::Vector3d> src = voxelize(map_pts, config_.source_voxel_ratio * v);
+  out.points = src.size();
+  // Poses at the points' reference time (mid) and at the frame's timestamp.
+  const Eigen::Isometry3d mid_from_stamp = twist_exp(tw, t_mid - t);
+  const Eigen::Isometry3d stamp_from_mid = mid_from_stamp.inverse();
+  // 4. Registration.
+  Eigen::Isometry3d T = T_pred;
+  if (!first && !map_.empty() && src.size() >= 6) {
+    out.threshold = threshold();
+    const FrameRegistration reg =
+        register_frame(src, map_, T_pred * mid_from_stamp, out.threshold, config_.registration);
+    const Eigen::Isometry3d T_reg = reg.T_odom_sensor * stamp_from_mid;
+    out.iterations = reg.iterations;
+    out.inliers = reg.inliers;
+    out.rmse = reg.rmse;
+    out.degenerate = !reg.held.empty();
+    out.min_eigenvalue = reg.information_at_prediction.eigenvalues(0);
+    for (int i : reg.held) out.weak_axes.push_back(reg.information_at_prediction.dominant_axis(i));
+    if (reg.inliers >= 6) {
+      const double sigma = std::max(reg.rmse, 0.01);
+      const Eigen::Matrix3d cov = config_.measurement_inflation *
+                                  translation_covariance(reg.information_at_prediction, sigma,
+                                                         reg.held, config_.weak_variance);
+      filter_->update(T_reg.translation(), cov);
+      T.linear() = T_reg.linear();
+      T.translation() = filter_->position();
+    }
+    // Adaptive threshold: how far the prediction was from the result.
+    const Eigen::Isometry3d D = T_pred.inverse() * T;
+    const double rot = Eigen::AngleAxisd(D.linear()).angle();
+    const double dev = D.translation().norm() + 2.0 * config_.threshold_range * std::sin(0.5 * rot);
+    if (dev > 1e-3) {
+      deviation_sq_sum_ += dev * dev;
+      ++deviation_count_;
+    }
+    const Eigen::Vector3d drot = log_so3(R_pred.transpose() * T.linear());
+    if (has_imu() && !out.degenerate && dt > 0) gyro_bias_ -= config_.gyro_bias_gain * drot / dt;
+    if (dt > 0) {
+      const double a = std::getenv("DBG_A") ? std::atof(std::getenv("DBG_A")) : 0.5;
+      angular_rate_ = (1 - a) * angular_rate_ + a * log_so3(T_prev.linear().transpose() * T.linear()) / dt;
+    }
+  }
+  out.T_odom_sensor = T;
+  // 5. Map update.
+  points_pose_ = T * mid_from_stamp;
+  for (auto& p : map_pts) p = points_pose_ * p;
+  map_.add(map_pts, points_pose_.translation());
+  frames_.push_back(out);
+  return frames_.back();
+}
+
+double path_length(const std::vector<OdometryFrame>& frames) {
+  double d = 0;
+  for (std::size_t i = 1; i < frames.size(); ++i)
+    d += (frames[i].T_odom_sensor.translation() - frames[i - 1].T_odom_sensor.translation()).norm();
+  return d;
+}
+
+std::vector<DegenerateStretch> degenerate_stretches(const std::vector<OdometryFrame>& frames,
+                                                    std::size_t min_frames, std::size_t max_gap) {
+  std::vector<DegenerateStretch> out;
+  std::size_t i = 0;
+  while (i < frames.size()) {
+    if (!frames[i].degenerate) {
+      ++i;
+      continue;
+    }
+    std::size_t last = i, j = i + 1, count = 1;
+    while (j < frames.size() && j - last <= max_gap + 1) {
+      if (frames[j].degenerate) last = j, ++count;
+      ++j;
+    }
+    if (count >= min_frames) {
+      DegenerateStretch s;
+      s.first_frame = i;
+      s.last_frame = last;
+      s.t0 = frames[i].t;
+      s.t1 = frames[last].t;
+      for (std::size_t k = i; k <= last; ++k) {
+        if (k > i)
+          s.length_m += (frames[k].T_odom_sensor.translation() - frames[k - 1].T_odom_sensor.translation()).norm();
+        for (auto a : frames[k].weak_axes)
+          if (std::find(s.axes.begin(), s.axes.end(), a) == s.axes.end()) s.axes.push_back(a);
+      }
+      out.push_back(s);
+    }
+    i = last + 1;
+  }
+  return out;
+}
+
+}  // namespace adit::slam

@@ -1,0 +1,92 @@
+// The Localizer on a simulated mine (CTest fixture: adit-map simulate + pack): every
+// `localized: true` answer is within 0.1 m and 0.5 deg of the truth, at least one section
+// localizes, and scans of drifts not in the map are refused. (Recall is measured by the
+// benchmark suite, not asserted here.)
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+
+#include "adit/io/read.hpp"
+#include "adit/io/tum.hpp"
+#include "adit/localize/localizer.hpp"
+#include "adit/map/package.hpp"
+#include "sim_sections.hpp"
+
+namespace fs = std::filesystem;
+using namespace adit;
+
+namespace {
+
+fs::path fixture_dir() {
+  if (const char* e = std::getenv("ADIT_LOCALIZE_FIXTURE")) return e;
+  return fs::path(ADIT_BINARY_DIR) / "testdata" / "localize";
+}
+
+class LocalizerSim : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    package_ = std::make_shared<const map::MapPackage>(fixture_dir() / "map.adm");
+    localizer_ = std::make_unique<localize::Localizer>(package_);
+  }
+  static void TearDownTestSuite() {
+    localizer_.reset();
+    package_.reset();
+  }
+  static std::shared_ptr<const map::MapPackage> package_;
+  static std::unique_ptr<localize::Localizer> localizer_;
+};
+std::shared_ptr<const map::MapPackage> LocalizerSim::package_;
+std::unique_ptr<localize::Localizer> LocalizerSim::localizer_;
+
+}  // namespace
+
+TEST_F(LocalizerSim, SectionsLocalizeOrAreHonestlyRefused) {
+  const auto sections = test::read_sections(fixture_dir() / "scenario");
+  int localized = 0, refused = 0, negatives = 0;
+  for (const auto& s : sections) {
+    SCOPED_TRACE(s.id);
+    const auto cloud = io::read_cloud(s.cloud).cloud;
+    const auto traj = io::read_tum(s.trajectory);
+    // The scan's own frame is levelled only when its first pose is (vehicles, not tablets).
+    const Eigen::Vector3d up = s.T_grid_scan.linear() * Eigen::Vector3d::UnitZ();
+    const bool levelled = up.z() > std::cos(1.0 * M_PI / 180.0);
+    for (const bool gravity : {false, true}) {
+      localize::LocalizeOptions o;
+      o.gravity_aligned = gravity;
+      if (gravity && !levelled) {
+        // A claimed-levelled scan that is not is refused, never forced into 4 DoF.
+        EXPECT_THROW(localizer_->localize(cloud, traj, o), localize::UnusableInput);
+        continue;
+      }
+      const auto r = localizer_->localize(cloud, traj, o);
+      for (const auto& st : r.timing) std::printf("  %s %.0f", st.stage.c_str(), st.ms);
+      std::printf("\n");
+      const auto [dt, dr] = test::grid_error(r.T_map_scan, package_->origin(), s.T_grid_scan);
+      std::printf("%-22s %-7s localized=%d reason=%-10s err %.3f m %.2f deg ratio %.2f "
+                  "score %.2f  %.0f ms\n",
+                  s.id.c_str(), gravity ? "4dof" : "6dof", r.localized,
+                  std::string(localize::reason_name(r.reason)).c_str(), dt, dr, r.ambiguity_ratio,
+                  r.hypotheses.empty() ? 0.0 : r.hypotheses[0].score, r.total_ms);
+      if (!s.in_map) {
+        ++negatives;
+        EXPECT_FALSE(r.localized) << "a scan from a drift not in the map was localized";
+        continue;
+      }
+      // Never a confident wrong answer; a refusal (any reason) is counted and printed.
+      if (r.localized) {
+        ++localized;
+        EXPECT_LT(dt, 0.1);
+        EXPECT_LT(dr, 0.5);
+      } else {
+        ++refused;
+      }
+    }
+  }
+  std::printf("in map: %d localized, %d refused; negatives: %d\n", localized, refused, negatives);
+  EXPECT_GT(localized, 0) << "no section localized";
+  EXPECT_GT(negatives, 0);
+}
