@@ -12,7 +12,9 @@ import sys
 
 import json
 
-VERDICT_NOTE = ("A section counts as a **success** when Adit says `localized: true` and its pose is "
+VERDICT_NOTE = ("Errors are those of the best answer (Adit's first hypothesis, whatever its verdict; "
+                "Open3D's only answer) against the simulator's ground truth, in grid coordinates. "
+                "A section counts as a **success** when Adit says `localized: true` and its pose is "
                 "within the threshold of the truth; Open3D has no verdict, so its every answer counts "
                 "and success is the error alone.")
 
@@ -85,11 +87,11 @@ def adit_rows(runs, thr, tight):
     d["amb"] = len(amb)
     d["amb_right"] = sum(1 for s in amb if within(s, *thr))
     d["amb_neg"] = sum(1 for s in neg if s.get("reason") == "ambiguous")
-    te = [s["t_err_m"] for s in loc if s.get("t_err_m") is not None]
-    re = [s["r_err_deg"] for s in loc if s.get("r_err_deg") is not None]
+    # Errors of the best hypothesis of every in-map section, whatever the verdict.
+    te = [s["t_err_m"] for s in pos if s.get("t_err_m") is not None]
+    re = [s["r_err_deg"] for s in pos if s.get("r_err_deg") is not None]
     d["t50"], d["t95"], d["r50"], d["r95"] = pct(te, .5), pct(te, .95), pct(re, .5), pct(re, .95)
-    bt = [s["t_err_m"] for s in pos if s.get("t_err_m") is not None]
-    d["bt50"] = pct(bt, .5)
+    d["bt50"] = d["t50"]
     d["rmse50"] = pct([s.get("inlier_rmse_m") for s in loc], .5)
     lat = [s["total_ms"] / 1000 for s in secs if s.get("total_ms") is not None]
     d["l50"], d["l95"] = pct(lat, .5), pct(lat, .95)
@@ -118,14 +120,15 @@ def peer_rows(p, thr, tight):
     return d
 
 
-HEAD = ("| row | in-map queries | success <0.3 m/2° | tight <0.1 m/0.5° | median / p95 t err (m) | "
-        "median / p95 r err (°) | median inlier RMSE (m) | wrong answers given as localized | "
-        "false accepts on negatives | latency p50 / p95 (s) |\n|---|---|---|---|---|---|---|---|---|---|")
+HEAD = ("| row | in-map queries | success <0.3 m/2° | tight <0.1 m/0.5° | best answer right (verdict aside) | "
+        "best answer t err median / p95 (m) | r err median / p95 (°) | median inlier RMSE (m) | "
+        "wrong answers given as localized | false accepts on negatives | latency p50 / p95 (s) |"
+        "\n|---|---|---|---|---|---|---|---|---|---|---|")
 
 
 def row_line(name, d):
     return (f"| {name} | {d['n']} | {rate(d['success'], d['n'])} | {rate(d['tight'], d['n'])} | "
-            f"{f(d['t50'])} / {f(d['t95'])} | {f(d['r50'])} / {f(d['r95'])} | {f(d['rmse50'], 3)} | "
+            f"{rate(d['best_right'], d['n'])} | {f(d['t50'])} / {f(d['t95'])} | {f(d['r50'])} / {f(d['r95'])} | {f(d['rmse50'], 3)} | "
             f"{rate(d['fa_pos'], d['localized'])} | {rate(d['fa_neg'], d['neg'])} | "
             f"{f(d['l50'])} / {f(d['l95'])} |")
 
@@ -162,7 +165,7 @@ def plots(res, thr, outdir):
     plt.close(fig)
     made.append("error_cdf.png")
     # 2. Latency per stage (median), Adit variants and Open3D rows.
-    fig, ax = plt.subplots(figsize=(6.4, 4))
+    fig, ax = plt.subplots(figsize=(7.6, 4))
     bars = []
     for v in sorted({r["variant"] for r in res["runs"] if not r.get("real")}):
         secs = [s for r in res["runs"] if r["variant"] == v and not r.get("real") for s in r["sections"]]
@@ -177,32 +180,36 @@ def plots(res, thr, outdir):
             for k, sv in q["stages_s"].items():
                 st.setdefault(k, []).append(sv)
         bars.append((f"Open3D {p['row']}", {k: statistics.median(x) for k, x in st.items()}))
-    keys = []
-    for _, st in bars:
-        keys += [k for k in st if k not in keys]
+    canon = ["downsample", "normals", "features", "fpfh", "matching", "ransac", "icp_coarse",
+             "icp_fine", "icp", "verification", "verdict"]
+    found = {k for _, st in bars for k in st}
+    keys = [k for k in canon if k in found] + sorted(found - set(canon))
+    colors = plt.get_cmap("tab20").colors
     bottom = [0.0] * len(bars)
-    for k in keys:
+    for i, k in enumerate(keys):
         vals = [st.get(k, 0) for _, st in bars]
-        ax.barh(range(len(bars)), vals, left=bottom, label=k)
+        ax.barh(range(len(bars)), vals, left=bottom, label=k, color=colors[i % len(colors)])
         bottom = [b + v for b, v in zip(bottom, vals)]
     ax.set_yticks(range(len(bars)))
     ax.set_yticklabels([b[0] for b in bars], fontsize=7)
     ax.set_xlabel("median seconds per query, by stage")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.0, 0.5))
     fig.tight_layout()
     fig.savefig(os.path.join(outdir, "latency_stages.png"), dpi=110)
     plt.close(fig)
     made.append("latency_stages.png")
     # 3. Outcome per preset (gravity runs), stacked.
     presets = sorted({r["scenario"] for r in grav})
-    cats = ["correct", "false_accept", "ambiguous_best_right", "ambiguous_best_wrong", "other"]
+    cats = ["correct", "false_accept", "ambiguous_best_right", "ambiguous_best_wrong",
+            "other reason, best right", "other reason, best wrong"]
     counts = {c: [] for c in cats}
     for p in presets:
         secs = [s for r in grav if r["scenario"] == p for s in r["sections"] if s.get("in_map", True)]
         cl = [classify(s, thr) for s in secs]
-        for c in cats[:-1]:
+        cl = [x if x in cats else ("other reason, best right" if x.endswith("_best_right")
+                                   else "other reason, best wrong") for x in cl]
+        for c in cats:
             counts[c].append(cl.count(c))
-        counts["other"].append(sum(1 for x in cl if x not in cats))
     fig, ax = plt.subplots(figsize=(6.4, 4))
     bottom = [0] * len(presets)
     for c in cats:
@@ -264,6 +271,8 @@ def main():
     w(f"- wall time {res.get('wall_s', 0) / 60:.1f} min")
     if res.get("skipped"):
         w(f"- **not run** (past the run's deadline `{res.get('deadline')}`): " + "; ".join(res["skipped"]))
+    if res.get("problems_external"):
+        w(f"- **steps that failed**: " + "; ".join(res["problems_external"]))
     if res.get("problems"):
         w(f"- **harness problems**: " + "; ".join(res["problems"]))
     w("")
@@ -306,7 +315,8 @@ def main():
             bt = pct([q["t_err_m"] for p in res["peers"] if p["row"] == row for q in p["queries"]
                       if q.get("in_map", True)], .5)
             er = bt / dsub["bt50"] if bt is not None and dsub.get("bt50") else None
-            w(f"| {row} | {f(sp, 2)}× | {su} | {f(er, 2)}× |")
+            w(f"| {row} | {'–' if sp is None else f'{sp:.3g}'}× | {su} | "
+              f"{'–' if er is None else f'{er:.3g}'}× |")
         w("")
 
     # Outcomes per scenario
@@ -375,8 +385,10 @@ def main():
         ids = {s["id"] for s in r["sections"]}
         base = [dict(g, sections=[s for s in g["sections"] if s["id"] in ids])
                 for g in grav if g["scenario"] == r["scenario"]]
-        if base:
-            w(row_line(f"{r['scenario']} gravity (same sections)", adit_rows(base, thr, tight)))
+        shared = sum(len(b["sections"]) for b in base)
+        if base and shared:
+            note = "same sections" if shared == len(ids) else f"only {shared} of its {len(ids)} sections"
+            w(row_line(f"{r['scenario']} gravity ({note})", adit_rows(base, thr, tight)))
         w(row_line(f"{r['scenario']} {r['variant']}", adit_rows([r], thr, tight)))
     w("")
     w("Not simulated: **a map that predates new excavation** — the simulator's ScenarioConfig "
@@ -398,12 +410,18 @@ def main():
 
     # Latency and resources
     w("## Latency per stage (s), memory, pack and load\n")
-    w("| variant | queries | " + " | ".join(["features", "matching", "ransac", "icp", "verification", "verdict"])
-      + " | end to end p50 / p95 | peak RSS (MB) |\n|---|---|---|---|---|---|---|---|---|---|")
+    order = ["downsample", "normals", "features", "matching", "ransac", "icp_coarse", "icp_fine",
+             "icp", "verification", "verdict"]
+    found = {k for r in res["runs"] for s in r["sections"] for k in s.get("stages_ms", {})}
+    stage_names = [k for k in order if k in found] + sorted(found - set(order))
+    w("Adit's stages as its Localizer names them (median / p95 seconds); Open3D's features "
+      "column holds its downsampling, normals and FPFH.\n")
+    w("| variant | queries | " + " | ".join(stage_names)
+      + " | end to end p50 / p95 | peak RSS (MB) |\n|---|---|" + "---|" * len(stage_names) + "---|---|")
     for v in sorted({r["variant"] for r in res["runs"] if not r.get("real")}):
         secs = [s for r in res["runs"] if r["variant"] == v and not r.get("real") for s in r["sections"]]
         cells = []
-        for st in ["features", "matching", "ransac", "icp", "verification", "verdict"]:
+        for st in stage_names:
             xs = [s["stages_ms"][st] / 1000 for s in secs if st in s.get("stages_ms", {})]
             cells.append(f"{f(pct(xs, .5))} / {f(pct(xs, .95))}")
         tot = [s["total_ms"] / 1000 for s in secs]
@@ -413,9 +431,17 @@ def main():
         st = lambda k: [q["stages_s"].get(k, 0) for q in p["queries"]]
         feat = [q["prep_s"] for q in p["queries"]]
         tot = [q["total_s"] for q in p["queries"]]
-        w(f"| Open3D {p['row']} | {len(p['queries'])} | {f(pct(feat, .5))} / {f(pct(feat, .95))} | "
-          f"(in RANSAC) | {f(pct(st('ransac'), .5))} / {f(pct(st('ransac'), .95))} | "
-          f"{f(pct(st('icp'), .5))} / {f(pct(st('icp'), .95))} | – | – | {f(pct(tot, .5))} / {f(pct(tot, .95))} | – |")
+        cells = []
+        for k in stage_names:
+            if k == "features":
+                cells.append(f"{f(pct(feat, .5))} / {f(pct(feat, .95))}")
+            elif k in ("ransac", "icp_fine"):
+                xs = st("ransac" if k == "ransac" else "icp")
+                cells.append(f"{f(pct(xs, .5))} / {f(pct(xs, .95))}" + ("" if k == "ransac" else " (ICP)"))
+            else:
+                cells.append("–")
+        w(f"| Open3D {p['row']} | {len(p['queries'])} | " + " | ".join(cells) +
+          f" | {f(pct(tot, .5))} / {f(pct(tot, .95))} | – |")
     w("")
     w("| scenario | map points (input) | package | pack (s) | load + Localizer set-up (s) | simulate (s) |\n|---|---|---|---|---|---|")
     seen = set()

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "cmd_scan.hpp"
 #include "http.hpp"
 #include "report.hpp"
 #include "upload.hpp"
@@ -119,6 +120,7 @@ int main(int argc, char** argv) {
   maps->add_option("--token", token, "Bearer token (default: $ADIT_TOKEN)");
   maps->add_option("--timeout", timeout_s, "Seconds to wait")->capture_default_str();
 
+  adit::client::add_scan_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -7,6 +7,8 @@ cd "$(dirname "$0")/.."
 dir=${1:-build}
 shift || true
 jobs=${ADIT_JOBS:-$(nproc)}
+# ccache: key on paths relative to the checkout, so every clone shares the cache.
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=true
 mkdir -p "$dir"
 cmake -S . -B "$dir" -DADIT_WERROR=ON "$@" >"$dir/configure.log" 2>&1 || {
   cat "$dir/configure.log" >&2

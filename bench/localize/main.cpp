@@ -11,7 +11,8 @@
 // Degraded inputs are made here, from the same section, deterministically per seed:
 // --noise-factor F adds isotropic Gaussian noise so that the total range noise is F times
 // the sensor's (sigma_add = sigma * sqrt(F^2 - 1)); --outliers P adds uniform points in
-// the scan's bounding box so that a share P of the result are outliers.
+// the scan's bounding box so that a share P of the result are outliers. --gravity-aligned
+// levels each scan by its true roll and pitch first (as an IMU would; see level_scan).
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -145,6 +146,27 @@ double truth_support(const adit::PointCloud& scan, const Eigen::Isometry3d& T_gr
   return n ? static_cast<double>(ok) / static_cast<double>(n) : 0.0;
 }
 
+// A gravity-aligned claim means the scan's z is up. A sensor whose scan frame is pitched
+// (the iPad's first pose) would level its cloud with its IMU's gravity before sending it;
+// here the tilt is taken from the ground truth: R_truth = Rz(yaw) * R_tilt, and the scan,
+// its trajectory and the truth are rotated by R_tilt. Returns the tilt removed, degrees.
+double level_scan(adit::PointCloud& scan, adit::Trajectory& traj, Eigen::Isometry3d& T_grid_truth) {
+  const Eigen::Matrix3d R = T_grid_truth.linear();
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  const Eigen::Matrix3d R_tilt = Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()) * R;
+  const double tilt = Eigen::AngleAxisd(R_tilt).angle() * 180.0 / std::numbers::pi;
+  if (tilt < 1e-9) return 0;
+  const Eigen::Matrix3f Rf = R_tilt.cast<float>();
+  const Eigen::Vector3d new_origin = R_tilt * scan.origin;
+  for (auto& p : scan.points) p = Rf * p;
+  scan.origin = new_origin;
+  Eigen::Isometry3d T_level = Eigen::Isometry3d::Identity();
+  T_level.linear() = R_tilt;
+  for (auto& pose : traj.poses) pose.T = T_level * pose.T;
+  T_grid_truth = T_grid_truth * T_level.inverse();
+  return tilt;
+}
+
 json run_section(const adit::localize::Localizer& loc, const json& sec, const json& manifest,
                  const fs::path& root, const Eigen::Vector3d& sim_origin,
                  const Eigen::Vector3d& pkg_origin, const Options& o) {
@@ -154,7 +176,7 @@ json run_section(const adit::localize::Localizer& loc, const json& sec, const js
   for (const char* k : {"sensor", "type", "preset", "drift", "length_m", "in_map", "motion"})
     if (sec.contains(k)) r[k] = sec[k];
   const bool in_map = sec.value("in_map", true);
-  const Eigen::Isometry3d T_grid_truth = in_grid(matrix_pose(sec.at("T_map_scan")), sim_origin);
+  Eigen::Isometry3d T_grid_truth = in_grid(matrix_pose(sec.at("T_map_scan")), sim_origin);
   r["truth_grid"] = {T_grid_truth.translation().x(), T_grid_truth.translation().y(),
                      T_grid_truth.translation().z()};
 
@@ -170,6 +192,7 @@ json run_section(const adit::localize::Localizer& loc, const json& sec, const js
     sigma = manifest["sensors"][sec["sensor"].get<std::string>()].value("range_sigma_m", 0.0);
   r["truth_support"] = truth_support(scan, T_grid_truth, loc.map());
   degrade(scan, sigma, o, sec_seed);
+  r["leveled_deg"] = o.gravity_aligned ? level_scan(scan, traj, T_grid_truth) : 0.0;
   r["read_ms"] = ms_since(t_read);
   r["scan_points"] = scan.size();
   r["trajectory_poses"] = traj.size();

@@ -54,11 +54,13 @@ ordered_json stretch_figures(const adit::slam::ScanResult& r, const adit::Trajec
     if (s.length_m > best->length_m) best = &s;
   const auto& f0 = r.frames[best->first_frame];
   const auto& f1 = r.frames[best->last_frame];
-  const Eigen::Isometry3d g0 = adit::slam::interpolate(truth, f0.t), g1 = adit::slam::interpolate(truth, f1.t);
+  const Eigen::Isometry3d g0 = adit::slam::interpolate(truth, f0.t),
+                          g1 = adit::slam::interpolate(truth, f1.t);
   const Eigen::Vector3d dg = g1.translation() - g0.translation();
   // The estimate's displacement in the truth frame, anchored at the stretch start.
   const Eigen::Isometry3d anchor = g0 * f0.T_odom_sensor.inverse();
-  const Eigen::Vector3d de = anchor.linear() * (f1.T_odom_sensor.translation() - f0.T_odom_sensor.translation());
+  const Eigen::Vector3d de =
+      anchor.linear() * (f1.T_odom_sensor.translation() - f0.T_odom_sensor.translation());
   const Eigen::Vector3d axis = dg.normalized();
   j["longest_m"] = dg.norm();
   j["t0"] = best->t0;
@@ -98,8 +100,8 @@ ordered_json run(const fs::path& frames, const fs::path& imu, const fs::path& tr
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> presets = {"regular_drift", "curved_drift", "intersection", "irregular_ceiling",
-                                      "railing_sump", "straight_featureless"};
+  std::vector<std::string> presets = {"regular_drift",     "curved_drift", "intersection",
+                                      "irregular_ceiling", "railing_sump", "straight_featureless"};
   std::uint64_t seed = 1;
   fs::path work = fs::temp_directory_path() / "adit_bench_slam";
   fs::path out = "bench_slam.json";
@@ -113,13 +115,19 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--presets") presets = split(next());
-    else if (a == "--seed") seed = std::stoull(next());
-    else if (a == "--work") work = next();
-    else if (a == "--out") out = next();
-    else if (a == "--sections") sections = true;
+    if (a == "--presets")
+      presets = split(next());
+    else if (a == "--seed")
+      seed = std::stoull(next());
+    else if (a == "--work")
+      work = next();
+    else if (a == "--out")
+      out = next();
+    else if (a == "--sections")
+      sections = true;
     else {
-      std::cerr << "usage: bench_slam [--presets a,b] [--seed N] [--work DIR] [--out FILE] [--sections]\n";
+      std::cerr << "usage: bench_slam [--presets a,b] [--seed N] [--work DIR] [--out FILE] "
+                   "[--sections]\n";
       return 2;
     }
   }
@@ -133,7 +141,8 @@ int main(int argc, char** argv) {
     std::ifstream mf(dir / "manifest.json");
     const auto manifest = nlohmann::json::parse(mf);
     for (bool imu : {false, true}) {
-      ordered_json j = run(dir / "map/frames", imu ? dir / "map/imu.csv" : fs::path(), dir / "map/trajectory_mapping.tum");
+      ordered_json j = run(dir / "map/frames", imu ? dir / "map/imu.csv" : fs::path(),
+                           dir / "map/trajectory_mapping.tum");
       j["preset"] = p;
       j["run"] = "mapping";
       std::cerr << j.dump() << "\n";

@@ -19,14 +19,15 @@ struct Localizer::Impl {
   std::shared_ptr<const map::MapPackage> map;
   LocalizerConfig config;
   registration::Normals normals;  // copied once: the algorithms take std::vector
-  registration::FeatureIndex features;
   OccupancyGrid occupancy;
+
+  // The package builds the FPFH index once at load; the Localizer only queries it.
+  const registration::FeatureIndex& features() const { return map->feature_index(); }
 
   Impl(std::shared_ptr<const map::MapPackage> m, const LocalizerConfig& c)
       : map(std::move(m)),
         config(c),
         normals(map->normals().begin(), map->normals().end()),
-        features(registration::Features(map->features()), {}, c.feature_index),
         occupancy(map->point_index().points(), c.verification.free_space.voxel) {}
 };
 
@@ -126,7 +127,7 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
 
   // 2. Correspondences in feature space, restricted to the prior region.
   registration::Correspondences matches =
-      impl_->features.match(q.features.features, q.features.valid, cfg.matching);
+      impl_->features().match(q.features.features, q.features.valid, cfg.matching);
   const auto& map_points = map.point_index().points();
   if (region.restricted)
     std::erase_if(matches, [&](const registration::Correspondence& c) {

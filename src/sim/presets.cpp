@@ -243,6 +243,7 @@ MineLayout large(std::uint64_t seed) {
       zone(m, drifts[1], 100.0 * c - 15, 100.0 * c + 15, SectionType::intersection);
     }
     if (level == 2) break;
+    m.drifts[spine_id].cap_end = false;  // the ramp continues the spine
     Drift ramp = make_branch(m, spine_id, path_length(m.drifts[spine_id].centerline), 0.0, 1.0,
                              "ramp" + std::to_string(level + 1));
     ramp.centerline.pop_back();

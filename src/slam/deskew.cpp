@@ -42,8 +42,7 @@ Twist twist_between(const Eigen::Isometry3d& T_a, const Eigen::Isometry3d& T_b, 
   const Eigen::Vector3d w = aa.axis() * a;
   const Eigen::Matrix3d W = skew(w);
   Eigen::Matrix3d Vinv = Eigen::Matrix3d::Identity() - 0.5 * W;
-  if (a > 1e-9)
-    Vinv += (1.0 / (a * a)) * (1 - (a * std::sin(a)) / (2 * (1 - std::cos(a)))) * W * W;
+  if (a > 1e-9) Vinv += (1.0 / (a * a)) * (1 - (a * std::sin(a)) / (2 * (1 - std::cos(a)))) * W * W;
   tw.angular = w / dt;
   tw.linear = Vinv * D.translation() / dt;
   return tw;

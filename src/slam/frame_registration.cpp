@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <thread>
 
 namespace adit::slam {
 namespace {
@@ -28,13 +29,13 @@ struct Accum {
   std::size_t n = 0;
 };
 
-Accum evaluate(const std::vector<Eigen::Vector3d>& src, const LocalMap& map,
-               const Eigen::Isometry3d& T, double max_d, double kernel) {
-  Accum a;
+void evaluate_range(const std::vector<Eigen::Vector3d>& src, std::size_t begin, std::size_t end,
+                    const LocalMap& map, const Eigen::Isometry3d& T, double max_d, double kernel,
+                    Accum& a) {
   const Eigen::Matrix3d R = T.linear();
   const double k2 = kernel * kernel;
-  for (const auto& s : src) {
-    const Eigen::Vector3d rp = R * s;
+  for (std::size_t i = begin; i < end; ++i) {
+    const Eigen::Vector3d rp = R * src[i];
     const Eigen::Vector3d p = rp + T.translation();
     const MapMatch m = map.nearest(p, max_d);
     if (!m.found || m.normal.isZero()) continue;
@@ -52,6 +53,28 @@ Accum evaluate(const std::vector<Eigen::Vector3d>& src, const LocalMap& map,
     a.r2 += r * r;
     ++a.n;
   }
+}
+
+// Two halves, the second on its own thread; summed in a fixed order (thread-count free).
+Accum evaluate(const std::vector<Eigen::Vector3d>& src, const LocalMap& map,
+               const Eigen::Isometry3d& T, double max_d, double kernel, int threads) {
+  Accum a, b;
+  const std::size_t half = src.size() / 2;
+  if (threads > 1 && src.size() > 256) {
+    std::thread worker([&] { evaluate_range(src, half, src.size(), map, T, max_d, kernel, b); });
+    evaluate_range(src, 0, half, map, T, max_d, kernel, a);
+    worker.join();
+  } else {
+    evaluate_range(src, 0, half, map, T, max_d, kernel, a);
+    evaluate_range(src, half, src.size(), map, T, max_d, kernel, b);
+  }
+  a.H += b.H;
+  a.g += b.g;
+  a.info += b.info;
+  a.sum += b.sum;
+  a.sq += b.sq;
+  a.r2 += b.r2;
+  a.n += b.n;
   return a;
 }
 
@@ -122,7 +145,7 @@ FrameRegistration register_frame(const std::vector<Eigen::Vector3d>& source, con
   FrameRegistration out;
   Eigen::Isometry3d T = T_pred;
   const double kernel = config.kernel_ratio * max_distance;
-  Accum cur = evaluate(source, map, T, max_distance, kernel);
+  Accum cur = evaluate(source, map, T, max_distance, kernel, config.num_threads);
   out.information_at_prediction = info_of(cur, config.information);
   Eigen::Matrix<double, Eigen::Dynamic, 6> P(0, 6);
   if (config.hold_weak_directions && cur.n >= 6) {
@@ -144,7 +167,7 @@ FrameRegistration register_frame(const std::vector<Eigen::Vector3d>& source, con
     next.translation() = T.translation() + d.head<3>();
     T = next;
     ++out.iterations;
-    cur = evaluate(source, map, T, max_distance, kernel);
+    cur = evaluate(source, map, T, max_distance, kernel, config.num_threads);
     if (d.head<3>().norm() + 10.0 * a < config.convergence_m) {
       out.converged = true;
       break;

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <charconv>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -18,13 +18,15 @@ namespace fs = std::filesystem;
 
 bool is_frame_file(const fs::path& p) {
   std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext == ".pcd" || ext == ".ply" || ext == ".las" || ext == ".xyz" || ext == ".bin";
 }
 
 bool parse_double(std::string_view s, double& out) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   if (s.empty()) return false;
   const auto r = std::from_chars(s.data(), s.data() + s.size(), out);
   return r.ec == std::errc() && r.ptr == s.data() + s.size() && std::isfinite(out);
@@ -96,7 +98,8 @@ FrameList list_frames(const fs::path& dir) {
 
 PointCloud read_frame(const fs::path& file) {
   std::string ext = file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   if (ext != ".bin") return io::read_cloud(file).cloud;
   const io::MappedFile map(file);
   const auto bytes = map.bytes();
@@ -140,7 +143,8 @@ std::vector<ImuSample> read_imu_csv(const fs::path& file) {
                                ": expected 7 numbers t,gx,gy,gz,ax,ay,az");
     }
     if (!out.empty() && v[0] < out.back().t)
-      throw std::runtime_error(file.string() + " line " + std::to_string(n) + ": time goes backwards");
+      throw std::runtime_error(file.string() + " line " + std::to_string(n) +
+                               ": time goes backwards");
     out.push_back({v[0], {v[1], v[2], v[3]}, {v[4], v[5], v[6]}});
   }
   if (out.size() < 2) throw std::runtime_error(file.string() + ": fewer than 2 IMU samples");

@@ -3,14 +3,14 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <tuple>
 #include <stdexcept>
+#include <tuple>
 
 namespace adit::slam {
 
 LocalMap::LocalMap(const LocalMapConfig& config) : config_(config) {
-  if (!(config.voxel_size > 0.01) || config.max_points_per_voxel < 1 || !(config.max_distance > 0) ||
-      config.min_normal_points < 3)
+  if (!(config.voxel_size > 0.01) || config.max_points_per_voxel < 1 ||
+      !(config.max_distance > 0) || config.min_normal_points < 3)
     throw std::invalid_argument(
         "LocalMap: voxel_size must be > 0.01 m, max_points_per_voxel >= 1, max_distance > 0, "
         "min_normal_points >= 3");

@@ -11,19 +11,23 @@ Eigen::Isometry3d interpolate(const Trajectory& truth, double t) {
   const auto& p = truth.poses;
   if (t <= p.front().t) return p.front().T;
   if (t >= p.back().t) return p.back().T;
-  const auto it = std::upper_bound(p.begin(), p.end(), t, [](double x, const TimedPose3& q) { return x < q.t; });
+  const auto it = std::upper_bound(p.begin(), p.end(), t,
+                                   [](double x, const TimedPose3& q) { return x < q.t; });
   const TimedPose3& b = *it;
   const TimedPose3& a = *(it - 1);
   const double s = (t - a.t) / (b.t - a.t);
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.translation() = (1 - s) * a.T.translation() + s * b.T.translation();
-  T.linear() = Eigen::Quaterniond(a.T.linear()).slerp(s, Eigen::Quaterniond(b.T.linear())).toRotationMatrix();
+  T.linear() = Eigen::Quaterniond(a.T.linear())
+                   .slerp(s, Eigen::Quaterniond(b.T.linear()))
+                   .toRotationMatrix();
   return T;
 }
 
 TrajectoryErrors trajectory_errors(const Trajectory& estimate, const Trajectory& truth,
                                    const std::vector<double>& lengths) {
-  if (estimate.empty() || truth.empty()) throw std::invalid_argument("trajectory_errors: empty trajectory");
+  if (estimate.empty() || truth.empty())
+    throw std::invalid_argument("trajectory_errors: empty trajectory");
   const std::size_t n = estimate.size();
   std::vector<Eigen::Isometry3d> gt(n), est(n);
   const Eigen::Isometry3d anchor =

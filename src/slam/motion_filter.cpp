@@ -5,13 +5,15 @@
 
 namespace adit::slam {
 
-MotionFilter::MotionFilter(const MotionFilterConfig& config, bool with_imu, const Eigen::Vector3d& p0,
-                           const Eigen::Vector3d& c0)
+MotionFilter::MotionFilter(const MotionFilterConfig& config, bool with_imu,
+                           const Eigen::Vector3d& p0, const Eigen::Vector3d& c0)
     : config_(config), imu_(with_imu) {
   x_.head<3>() = p0;
   if (imu_) x_.tail<3>() = c0;
   P_.diagonal().segment<3>(3).setConstant(0.01);  // starts at rest, give or take 0.1 m/s
-  if (imu_) P_.diagonal().tail<3>().setConstant(config.initial_correction_sigma * config.initial_correction_sigma);
+  if (imu_)
+    P_.diagonal().tail<3>().setConstant(config.initial_correction_sigma *
+                                        config.initial_correction_sigma);
 }
 
 void MotionFilter::predict(double T, const Eigen::Vector3d& dp, const Eigen::Vector3d& dv) {
@@ -32,7 +34,9 @@ void MotionFilter::predict(double T, const Eigen::Vector3d& dp, const Eigen::Vec
   Q.block<3, 3>(0, 0) = (q * q * T * T * T / 3) * Eigen::Matrix3d::Identity();
   Q.block<3, 3>(0, 3) = Q.block<3, 3>(3, 0) = (q * q * T * T / 2) * Eigen::Matrix3d::Identity();
   Q.block<3, 3>(3, 3) = (q * q * T) * Eigen::Matrix3d::Identity();
-  if (imu_) Q.block<3, 3>(6, 6) = (config_.correction_noise * config_.correction_noise * T) * Eigen::Matrix3d::Identity();
+  if (imu_)
+    Q.block<3, 3>(6, 6) =
+        (config_.correction_noise * config_.correction_noise * T) * Eigen::Matrix3d::Identity();
   P_ = F * P_ * F.transpose() + Q;
 }
 

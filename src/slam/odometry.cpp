@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -44,7 +43,10 @@ void validate(const OdometryConfig& c) {
   if (!(c.initial_threshold > 0 && c.min_threshold > 0 && c.min_threshold <= c.initial_threshold))
     throw std::invalid_argument("Odometry: need 0 < min_threshold <= initial_threshold");
   if (!(c.measurement_inflation > 0 && c.weak_variance > 0 && c.threshold_range > 0))
-    throw std::invalid_argument("Odometry: measurement_inflation, weak_variance, threshold_range must be > 0");
+    throw std::invalid_argument(
+        "Odometry: measurement_inflation, weak_variance, threshold_range must be > 0");
+  if (!(c.angular_rate_gain > 0 && c.angular_rate_gain <= 1))
+    throw std::invalid_argument("Odometry: angular_rate_gain must be in (0, 1]");
   if (!(c.gyro_bias_gain >= 0 && c.gyro_bias_gain < 1))
     throw std::invalid_argument("Odometry: gyro_bias_gain must be in [0, 1)");
 }
@@ -56,7 +58,8 @@ Odometry::Odometry(const OdometryConfig& config, std::vector<ImuSample> imu)
   validate(config_);
   for (std::size_t i = 1; i < imu_.size(); ++i)
     if (imu_[i].t < imu_[i - 1].t)
-      throw std::invalid_argument("Odometry: IMU sample " + std::to_string(i) + " goes back in time");
+      throw std::invalid_argument("Odometry: IMU sample " + std::to_string(i) +
+                                  " goes back in time");
 }
 
 double Odometry::threshold() const {
@@ -125,14 +128,13 @@ const OdometryFrame& Odometry::process(const PointCloud& frame, double t) {
   Twist tw;
   tw.angular = w_frame;
   tw.linear = R_pred.transpose() * filter_->velocity();
-  if (std::getenv("DBG_NOLIN")) tw.linear.setZero();
-  if (std::getenv("DBG_NOANG")) tw.angular.setZero();
   double t_mid = t;
   if (config_.deskew && !times.empty()) {
     const auto [lo, hi] = std::minmax_element(times.begin(), times.end());
     t_mid = 0.5 * (*lo + *hi);
     if (has_imu())
-      tw.angular = integrate_imu(imu_, *lo, std::max(*hi, *lo + 1e-3), Eigen::Matrix3d::Identity(), gyro_bias_)
+      tw.angular = integrate_imu(imu_, *lo, std::max(*hi, *lo + 1e-3), Eigen::Matrix3d::Identity(),
+                                 gyro_bias_)
                        .mean_gyro;
     pts = deskew(pts, times, t_mid, tw);
     out.deskewed = true;
@@ -178,8 +180,9 @@ const OdometryFrame& Odometry::process(const PointCloud& frame, double t) {
     const Eigen::Vector3d drot = log_so3(R_pred.transpose() * T.linear());
     if (has_imu() && !out.degenerate && dt > 0) gyro_bias_ -= config_.gyro_bias_gain * drot / dt;
     if (dt > 0) {
-      const double a = std::getenv("DBG_A") ? std::atof(std::getenv("DBG_A")) : 0.5;
-      angular_rate_ = (1 - a) * angular_rate_ + a * log_so3(T_prev.linear().transpose() * T.linear()) / dt;
+      const double a = config_.angular_rate_gain;
+      angular_rate_ =
+          (1 - a) * angular_rate_ + a * log_so3(T_prev.linear().transpose() * T.linear()) / dt;
     }
   }
   out.T_odom_sensor = T;
@@ -220,7 +223,9 @@ std::vector<DegenerateStretch> degenerate_stretches(const std::vector<OdometryFr
       s.t1 = frames[last].t;
       for (std::size_t k = i; k <= last; ++k) {
         if (k > i)
-          s.length_m += (frames[k].T_odom_sensor.translation() - frames[k - 1].T_odom_sensor.translation()).norm();
+          s.length_m +=
+              (frames[k].T_odom_sensor.translation() - frames[k - 1].T_odom_sensor.translation())
+                  .norm();
         for (auto a : frames[k].weak_axes)
           if (std::find(s.axes.begin(), s.axes.end(), a) == s.axes.end()) s.axes.push_back(a);
       }

@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 
 struct CellHash {
   std::size_t operator()(const Eigen::Vector3i& k) const {
-    return (static_cast<std::size_t>(k.x()) * 73856093u) ^ (static_cast<std::size_t>(k.y()) * 19349669u) ^
+    return (static_cast<std::size_t>(k.x()) * 73856093u) ^
+           (static_cast<std::size_t>(k.y()) * 19349669u) ^
            (static_cast<std::size_t>(k.z()) * 83492791u);
   }
 };
@@ -60,7 +61,8 @@ ScanResult run_scan(const fs::path& frames_dir, const fs::path& imu_csv, const S
   result.stretches = degenerate_stretches(result.frames);
   result.distance_m = path_length(result.frames);
   result.seconds = seconds;
-  result.frames_per_second = seconds > 0 ? static_cast<double>(result.frames.size()) / seconds : 0.0;
+  result.frames_per_second =
+      seconds > 0 ? static_cast<double>(result.frames.size()) / seconds : 0.0;
   result.map_voxels = odo.map().num_voxels();
   return result;
 }
@@ -119,7 +121,8 @@ std::string scan_report_json(const ScanResult& r) {
 void write_scan(const fs::path& out_dir, const ScanResult& result, const ScanConfig& config) {
   const auto fmt = io::parse_format(config.cloud_format);
   if (!fmt || (*fmt != io::Format::las && *fmt != io::Format::ply && *fmt != io::Format::pcd))
-    throw std::invalid_argument("scan: cloud format '" + config.cloud_format + "' is not las, ply or pcd");
+    throw std::invalid_argument("scan: cloud format '" + config.cloud_format +
+                                "' is not las, ply or pcd");
   fs::create_directories(out_dir);
   io::write_tum(out_dir / "trajectory.tum", result.trajectory);
   io::write_cloud(out_dir / ("cloud." + config.cloud_format), result.cloud, *fmt);

@@ -33,7 +33,6 @@ struct LocalizerConfig {
   }();
   registration::InteriorConfig interior;  ///< normal orientation without a trajectory
   registration::FpfhConfig fpfh;          ///< radius 2.5 m, as the map
-  registration::FeatureIndexConfig feature_index;
   registration::MatchConfig matching = [] {
     registration::MatchConfig c;
     c.k = 3;  // NOTES.md: 1-NN FPFH rarely repeats between a mobile scan and a map

@@ -25,9 +25,9 @@ enum class RansacModel {
 
 struct RansacConfig {
   RansacModel model = RansacModel::rigid_6dof;
-  /// Correspondences per 6-DoF sample. 3 is the default: at the same iteration budget it
-  /// found the true pose more often than 4 on the synthetic drifts (fewer iterations for a
-  /// given confidence: w^3 vs w^4; see bench/registration and the tests).
+  /// Correspondences per 6-DoF sample. 3 by default: with 6% true matches and 20 000
+  /// samples, 3-point samples found the pose in 8 of 8 synthetic trials, 4-point ones in 5
+  /// (test_ransac ThreePointSamplesBeatFourAtLowInlierRatio); N grows as 1 / w^n.
   int sample_size = 3;
   double edge_length_ratio = 0.9;  ///< epsilon: min/max of each edge pair in a sample
   double inlier_distance = 2.5;    ///< m, |T s - t| for a correspondence to be an inlier

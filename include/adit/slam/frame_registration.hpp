@@ -19,9 +19,10 @@ namespace adit::slam {
 
 struct FrameRegistrationConfig {
   int max_iterations = 30;
-  double convergence_m = 1e-4;   ///< stop when the step moves a point at 10 m less than this
+  double convergence_m = 1e-3;    ///< stop when the step moves a point at 10 m less than this
+  int num_threads = 2;            ///< 1 or 2; the result does not depend on it
   double kernel_ratio = 1.0 / 3;  ///< robust kernel scale = ratio x correspondence threshold
-  double prior_weight = 1.0;     ///< prior weight per residual in weak directions (normalised)
+  double prior_weight = 1.0;      ///< prior weight per residual in weak directions (normalised)
   bool hold_weak_directions = true;
   registration::InformationConfig information;  ///< weak_eigenvalue threshold
 };

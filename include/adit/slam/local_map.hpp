@@ -49,7 +49,8 @@ class LocalMap {
   };
   struct KeyHash {
     std::size_t operator()(const Key& k) const {
-      return (static_cast<std::size_t>(k.x) * 73856093u) ^ (static_cast<std::size_t>(k.y) * 19349669u) ^
+      return (static_cast<std::size_t>(k.x) * 73856093u) ^
+             (static_cast<std::size_t>(k.y) * 19349669u) ^
              (static_cast<std::size_t>(k.z) * 83492791u);
     }
   };

@@ -13,9 +13,9 @@
 namespace adit::slam {
 
 struct MotionFilterConfig {
-  double velocity_noise = 2.0;      ///< m/s^2 per sqrt(Hz), random acceleration (no IMU)
+  double velocity_noise = 0.5;       ///< m/s^2 per sqrt(Hz), random acceleration (no IMU)
   double imu_velocity_noise = 0.05;  ///< m/s^2 per sqrt(Hz) (with IMU: its noise and tilt errors)
-  double correction_noise = 2e-3;   ///< m/s^3 per sqrt(Hz), drift of c
+  double correction_noise = 2e-3;    ///< m/s^3 per sqrt(Hz), drift of c
   double initial_correction_sigma = 1.5;  ///< m/s^2, c's prior (unknown tilt and bias)
 };
 

@@ -26,17 +26,21 @@ struct OdometryConfig {
   LocalMapConfig map;  ///< voxel 0.5 m, 20 points a voxel, 60 m radius
   FrameRegistrationConfig registration;
   MotionFilterConfig motion;
-  double min_range = 1.0;          ///< m, closer returns (the carrier) are dropped
-  double max_range = 60.0;         ///< m
-  double map_voxel_ratio = 0.5;    ///< points added to the map: voxel = ratio x map voxel
+  double min_range = 1.0;           ///< m, closer returns (the carrier) are dropped
+  double max_range = 60.0;          ///< m
+  double map_voxel_ratio = 0.5;     ///< points added to the map: voxel = ratio x map voxel
   double source_voxel_ratio = 1.0;  ///< points registered: voxel = ratio x map voxel
-  double initial_threshold = 2.0;  ///< m, correspondence threshold before any statistics
-  double min_threshold = 0.1;      ///< m
-  double threshold_range = 10.0;   ///< m, lever arm that turns a rotation error into metres
+  double initial_threshold = 2.0;   ///< m, correspondence threshold before any statistics
+  double min_threshold = 0.1;       ///< m
+  double threshold_range = 10.0;    ///< m, lever arm that turns a rotation error into metres
   bool deskew = true;
-  double measurement_inflation = 4.0;   ///< x the registration's own variance (correlated errors)
+  double measurement_inflation = 25.0;  ///< x the registration's own variance (correlated errors)
   double weak_variance = 100.0;         ///< m^2, position variance along held directions
   double gyro_bias_gain = 0.05;         ///< per frame, toward the registration's rotation
+  /// Without IMU: the angular rate used for prediction and deskewing is smoothed,
+  /// w <- (1 - gain) w + gain w_last (gain 1 feeds each frame's rotation noise straight
+  /// into the next deskew and oscillates).
+  double angular_rate_gain = 0.3;
 };
 
 struct OdometryFrame {
@@ -92,8 +96,8 @@ class Odometry {
 /// A run of consecutive degenerate frames.
 struct DegenerateStretch {
   std::size_t first_frame = 0, last_frame = 0;
-  double t0 = 0, t1 = 0;     ///< s
-  double length_m = 0;       ///< distance travelled over the stretch
+  double t0 = 0, t1 = 0;                     ///< s
+  double length_m = 0;                       ///< distance travelled over the stretch
   std::vector<registration::PoseAxis> axes;  ///< weak axes seen in it
 };
 

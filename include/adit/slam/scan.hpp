@@ -24,8 +24,8 @@ namespace adit::slam {
 
 struct ScanConfig {
   OdometryConfig odometry;
-  double cloud_voxel = 0.05;      ///< m, local cloud spacing (first point in a voxel kept)
-  double cloud_max_range = 25.0;  ///< m, returns farther than this stay out of the cloud
+  double cloud_voxel = 0.05;         ///< m, local cloud spacing (first point in a voxel kept)
+  double cloud_max_range = 25.0;     ///< m, returns farther than this stay out of the cloud
   std::string cloud_format = "las";  ///< las, ply or pcd
 };
 

@@ -1,0 +1,1 @@
+adit_test_dir(slam adit_slam adit_sim)
