@@ -6,24 +6,25 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
-scripts/build.sh build
+b=${ADIT_BUILD_DIR:-build}
+scripts/build.sh "$b"
 
 demo=maps/demo
-map=build/maps/demo.adm
+map=$b/maps/demo.adm
 section=${ADIT_DEMO_SECTION:-vlp16_20m_03}
 crs=$(python3 -c "import json;print('EPSG:%d' % json.load(open('$demo/manifest.json'))['crs']['epsg'])")
 
 if [ ! -f "$map" ]; then
   echo "== packing the demo map ($demo/map/map_grid.las, $crs) =="
-  mkdir -p build/maps
-  build/map_tools/adit-map pack "$demo/map/map_grid.las" --trajectory "$demo/map/trajectory_grid.tum" \
+  mkdir -p "$b/maps"
+  "$b/map_tools/adit-map" pack "$demo/map/map_grid.las" --trajectory "$demo/map/trajectory_grid.tum" \
     --crs "$crs" -o "$map"
 fi
 
 echo
 echo "== starting adit-server on the demo map =="
 log=$(mktemp)
-build/server/adit-server --map demo="$map" --listen 127.0.0.1:0 >"$log" 2>&1 &
+"$b/server/adit-server" --map demo="$map" --listen 127.0.0.1:0 >"$log" 2>&1 &
 server=$!
 trap 'kill -TERM $server 2>/dev/null || true; wait $server 2>/dev/null || true; rm -f "$log"' EXIT
 for _ in $(seq 1 600); do
@@ -40,7 +41,7 @@ cloud=$(python3 -c "import json;m=json.load(open('$demo/manifest.json'));print(n
 traj=$(python3 -c "import json;m=json.load(open('$demo/manifest.json'));print(next(s['trajectory'] for s in m['sections'] if s['id']=='$section'))")
 result=$(mktemp --suffix=.json)
 set +e
-build/client/adit localize --server "$url" --map demo "$demo/$cloud" --trajectory "$demo/$traj" -o "$result"
+"$b/client/adit" localize --server "$url" --map demo "$demo/$cloud" --trajectory "$demo/$traj" -o "$result"
 rc=$?
 set -e
 python3 scripts/demo_error.py "$result" "$demo/manifest.json" "$section"
@@ -50,12 +51,12 @@ data=../shared/data/real
 if [ -d "$data" ]; then
   echo
   echo "== adit-map align: a real outdoor scan pair (small_gicp) against its reference =="
-  build/map_tools/adit-map align "$data"/small_gicp/source.ply "$data"/small_gicp/target.ply \
+  "$b/map_tools/adit-map" align "$data"/small_gicp/source.ply "$data"/small_gicp/target.ply \
     --normal-radius 1.5 --fpfh-radius 3 --icp-voxel 0.25 --icp-normal-radius 1.5 \
     --reference "$data"/small_gicp/T_target_source.txt
   echo
   echo "== adit-map info on bundled real scans =="
-  build/map_tools/adit-map info "$data"/pcl_room/room_scan1.pcd "$data"/small_gicp/source.ply \
+  "$b/map_tools/adit-map" info "$data"/pcl_room/room_scan1.pcd "$data"/small_gicp/source.ply \
     "$data"/pcl_terrain/samp11-utm.pcd
 fi
 exit $rc

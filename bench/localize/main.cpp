@@ -266,6 +266,9 @@ json run_section(const adit::localize::Localizer& loc, const json& sec, const js
     r["reason"] = "refused";
     r["detail"] = e.what();
     r["has_estimate"] = false;
+    r["ambiguity_ratio"] = nullptr;
+    r["inlier_rmse_m"] = nullptr;
+    r["fitness"] = nullptr;
     r["t_err_m"] = nullptr;
     r["r_err_deg"] = nullptr;
     r["hypotheses"] = json::array();
