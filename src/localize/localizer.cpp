@@ -202,12 +202,18 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
                    [](const Refined& a, const Refined& b) { return a.h.score > b.h.score; });
   stage("verification");
 
-  if (options.gravity_aligned && !refined.empty() &&
-      tilt_deg(refined.front().icp.T_target_source) > cfg.max_gravity_tilt_deg)
-    throw UnusableInput(
-        "gravity_aligned was claimed, but the best fit tilts the scan by " +
-        std::to_string(tilt_deg(refined.front().icp.T_target_source)) +
-        " deg: the scan's z axis is not up; send it without gravity_aligned");
+  // A levelled scan's true pose stays level through 6-DoF ICP; a hypothesis that tilts is a
+  // wrong one and is dropped. Only when every candidate tilts was the claim itself false.
+  if (options.gravity_aligned && !refined.empty()) {
+    const double best_tilt = tilt_deg(refined.front().icp.T_target_source);
+    std::erase_if(refined, [&](const Refined& x) {
+      return tilt_deg(x.icp.T_target_source) > cfg.max_gravity_tilt_deg;
+    });
+    if (refined.empty())
+      throw UnusableInput("gravity_aligned was claimed, but every fit tilts the scan (the best by " +
+                          std::to_string(best_tilt) +
+                          " deg): the scan's z axis is not up; send it without gravity_aligned");
+  }
 
   // 5. Verdict.
   VerdictInput vin;
