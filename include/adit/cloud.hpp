@@ -36,10 +36,10 @@ struct PointCloud {
   std::vector<Eigen::Vector3f> points;               ///< offsets from origin, m
 
   // Optional per-point attributes: each is either empty or of points.size().
-  std::vector<float> intensity;             ///< sensor units
-  std::vector<double> time;                 ///< seconds (absolute or within a sweep)
-  std::vector<std::uint16_t> ring;          ///< laser/beam index
-  std::vector<std::uint8_t> classification; ///< PointLabel or LAS class
+  std::vector<float> intensity;              ///< sensor units
+  std::vector<double> time;                  ///< seconds (absolute or within a sweep)
+  std::vector<std::uint16_t> ring;           ///< laser/beam index
+  std::vector<std::uint8_t> classification;  ///< PointLabel or LAS class
 
   CrsTag crs;
 

@@ -10,12 +10,18 @@ namespace adit::io {
 
 std::string_view format_name(Format f) {
   switch (f) {
-    case Format::pcd: return "pcd";
-    case Format::ply: return "ply";
-    case Format::las: return "las";
-    case Format::laz: return "laz";
-    case Format::e57: return "e57";
-    case Format::xyz: return "xyz";
+    case Format::pcd:
+      return "pcd";
+    case Format::ply:
+      return "ply";
+    case Format::las:
+      return "las";
+    case Format::laz:
+      return "laz";
+    case Format::e57:
+      return "e57";
+    case Format::xyz:
+      return "xyz";
   }
   return "unknown";
 }

@@ -15,10 +15,14 @@ ReadResult read_cloud(std::span<const std::byte> data, const std::string& name,
                  "unrecognised format: not PCD, PLY, LAS or text XYZ/CSV (first bytes are "
                  "binary); give the format explicitly if the file is one of these");
   switch (*format) {
-    case Format::pcd: return detail::read_pcd(data, name);
-    case Format::ply: return detail::read_ply(data, name);
-    case Format::las: return detail::read_las(data, name);
-    case Format::xyz: return detail::read_xyz(data, name);
+    case Format::pcd:
+      return detail::read_pcd(data, name);
+    case Format::ply:
+      return detail::read_ply(data, name);
+    case Format::las:
+      return detail::read_las(data, name);
+    case Format::xyz:
+      return detail::read_xyz(data, name);
     case Format::laz:
       throw UnsupportedFormat(name +
                               ": LAZ (compressed LAS) cannot be read here: no LAZ library is "

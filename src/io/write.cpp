@@ -17,10 +17,18 @@ void write_cloud(const std::filesystem::path& path, const PointCloud& cloud, For
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw WriteError(path.string() + ": cannot open for writing");
     switch (format) {
-      case Format::pcd: detail::write_pcd(out, cloud, options.pcd); break;
-      case Format::ply: detail::write_ply(out, cloud, options.ply, options.ply_double); break;
-      case Format::las: detail::write_las(out, cloud, options); break;
-      case Format::xyz: detail::write_xyz(out, cloud); break;
+      case Format::pcd:
+        detail::write_pcd(out, cloud, options.pcd);
+        break;
+      case Format::ply:
+        detail::write_ply(out, cloud, options.ply, options.ply_double);
+        break;
+      case Format::las:
+        detail::write_las(out, cloud, options);
+        break;
+      case Format::xyz:
+        detail::write_xyz(out, cloud);
+        break;
       case Format::laz:
       case Format::e57:
         throw WriteError(path.string() + ": writing " + std::string(format_name(format)) +

@@ -28,8 +28,7 @@ int nearest_origin(const RayOrigins& o, const Eigen::Vector3f& p) {
 
 }  // namespace
 
-OccupancyGrid::OccupancyGrid(const registration::Points& map_points, double voxel)
-    : voxel_(voxel) {
+OccupancyGrid::OccupancyGrid(const registration::Points& map_points, double voxel) : voxel_(voxel) {
   keys_.reserve(map_points.size());
   for (const auto& p : map_points) keys_.push_back(key(p.cast<double>()));
   std::sort(keys_.begin(), keys_.end());
@@ -49,17 +48,16 @@ bool OccupancyGrid::occupied(const Eigen::Vector3d& p) const {
 }
 
 double free_space_violation(const registration::Points& scan, const registration::Normals& normals,
-                            const RayOrigins& origins,
-                            const Eigen::Isometry3d& T_map_scan, const OccupancyGrid& grid,
-                            const FreeSpaceConfig& config) {
+                            const RayOrigins& origins, const Eigen::Isometry3d& T_map_scan,
+                            const OccupancyGrid& grid, const FreeSpaceConfig& config) {
   if (origins.positions.empty() || scan.empty() || grid.size() == 0) return 0.0;
-  const std::size_t stride =
-      std::max<std::size_t>(1, scan.size() / static_cast<std::size_t>(std::max(1, config.max_rays)));
+  const std::size_t stride = std::max<std::size_t>(
+      1, scan.size() / static_cast<std::size_t>(std::max(1, config.max_rays)));
   const double step = grid.voxel() * 0.5;
   int tested = 0, violated = 0;
   for (std::size_t i = 0; i < scan.size(); i += stride) {
-    const int oi = origins.point_origin.empty() ? nearest_origin(origins, scan[i])
-                                                : origins.point_origin[i];
+    const int oi =
+        origins.point_origin.empty() ? nearest_origin(origins, scan[i]) : origins.point_origin[i];
     const Eigen::Vector3f ray = scan[i] - origins.positions[static_cast<std::size_t>(oi)];
     const float ray_len = ray.norm();
     if (ray_len <= config.skip_start + config.skip_end) continue;

@@ -88,7 +88,9 @@ Localizer::~Localizer() = default;
 Localizer::Localizer(Localizer&&) noexcept = default;
 Localizer& Localizer::operator=(Localizer&&) noexcept = default;
 
-const map::MapPackage& Localizer::map() const { return *impl_->map; }
+const map::MapPackage& Localizer::map() const {
+  return *impl_->map;
+}
 
 LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory& trajectory,
                                        const LocalizeOptions& options) const {
@@ -164,8 +166,8 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
   std::vector<Refined> candidates;
   for (const auto& h : coarse.hypotheses) {
     Refined x;
-    x.icp = registration::align_icp(q.coarse, map.point_index(), impl_->normals,
-                                    h.T_target_source, ic);
+    x.icp =
+        registration::align_icp(q.coarse, map.point_index(), impl_->normals, h.T_target_source, ic);
     if (is_duplicate(candidates, x.icp.T_target_source)) continue;
     x.h.score = verify(q.coarse, q.coarse_normals, x, cfg.coarse_verification).score;
     candidates.push_back(std::move(x));
@@ -210,9 +212,10 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
       return tilt_deg(x.icp.T_target_source) > cfg.max_gravity_tilt_deg;
     });
     if (refined.empty())
-      throw UnusableInput("gravity_aligned was claimed, but every fit tilts the scan (the best by " +
-                          std::to_string(best_tilt) +
-                          " deg): the scan's z axis is not up; send it without gravity_aligned");
+      throw UnusableInput(
+          "gravity_aligned was claimed, but every fit tilts the scan (the best by " +
+          std::to_string(best_tilt) +
+          " deg): the scan's z axis is not up; send it without gravity_aligned");
   }
 
   // 5. Verdict.

@@ -47,8 +47,7 @@ Verdict decide(const VerdictInput& in, const VerdictConfig& config) {
   const double sigma_r_deg =
       largest_sigma(v.covariance.bottomRightCorner<3, 3>(), r_dir) * 180.0 / M_PI;
   for (const int i : in.information.weak_directions)
-    v.degenerate_directions.emplace_back(
-        pose_axis_name(in.information.dominant_axis(i)));
+    v.degenerate_directions.emplace_back(pose_axis_name(in.information.dominant_axis(i)));
   const bool weak_t = sigma_t > in.tolerance_m, weak_r = sigma_r_deg > in.tolerance_deg;
   if (weak_t) v.degenerate_directions.push_back(direction_name(t_dir, "translation"));
   if (weak_r) v.degenerate_directions.push_back(direction_name(r_dir, "rotation"));
@@ -67,17 +66,20 @@ Verdict decide(const VerdictInput& in, const VerdictConfig& config) {
         v.ambiguity_ratio, config.ambiguity_ratio);
   } else if (weak_t || weak_r) {
     v.reason = Reason::degenerate;
-    v.detail = weak_t ? format("the position is unconstrained along one direction (1 sigma "
-                               "%.2f m > tolerance %.2f m): a featureless stretch",
-                               sigma_t, in.tolerance_m)
-                      : format("the orientation is poorly constrained (1 sigma %.2f deg > "
-                               "tolerance %.2f deg)",
-                               sigma_r_deg, in.tolerance_deg);
+    v.detail = weak_t ? format(
+                            "the position is unconstrained along one direction (1 sigma "
+                            "%.2f m > tolerance %.2f m): a featureless stretch",
+                            sigma_t, in.tolerance_m)
+                      : format(
+                            "the orientation is poorly constrained (1 sigma %.2f deg > "
+                            "tolerance %.2f deg)",
+                            sigma_r_deg, in.tolerance_deg);
   } else {
     v.localized = true;
-    v.detail = format("localized: %.0f%% of the scan supported, next distinct pose scores %.2f "
-                      "of the best",
-                      100 * best, v.ambiguity_ratio);
+    v.detail = format(
+        "localized: %.0f%% of the scan supported, next distinct pose scores %.2f "
+        "of the best",
+        100 * best, v.ambiguity_ratio);
   }
   return v;
 }

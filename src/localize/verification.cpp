@@ -18,8 +18,8 @@ Cell cell_of(const Eigen::Vector3f& p, double edge) {
 }  // namespace
 
 Verification verify_hypothesis(const registration::Points& scan,
-                               const registration::Normals& scan_normals,
-                               const RayOrigins& origins, const Eigen::Isometry3d& T_map_scan,
+                               const registration::Normals& scan_normals, const RayOrigins& origins,
+                               const Eigen::Isometry3d& T_map_scan,
                                const registration::PointIndex& map,
                                const registration::Normals& map_normals,
                                const OccupancyGrid& occupancy, const VerificationConfig& config) {
@@ -50,9 +50,11 @@ Verification verify_hypothesis(const registration::Points& scan,
   }
   v.support = static_cast<double>(v.supported) / static_cast<double>(scan.size());
   const auto covered = std::count_if(cells.begin(), cells.end(), [](auto& c) { return c.second; });
-  v.coverage = cells.empty() ? 0.0 : static_cast<double>(covered) / static_cast<double>(cells.size());
+  v.coverage =
+      cells.empty() ? 0.0 : static_cast<double>(covered) / static_cast<double>(cells.size());
   v.rmse = v.supported ? std::sqrt(sum_sq / v.supported) : 0.0;
-  v.violation = free_space_violation(scan, scan_normals, origins, T_map_scan, occupancy, config.free_space);
+  v.violation =
+      free_space_violation(scan, scan_normals, origins, T_map_scan, occupancy, config.free_space);
   const double free_factor = std::max(0.0, 1.0 - config.free_space_weight * v.violation);
   // Support counts points; coverage guards against a pose that fits one wall of the scan
   // perfectly and leaves the rest floating.

@@ -17,8 +17,8 @@ const std::string kReal = ADIT_SHARED_DATA;
 TEST(MapAlign, RealOutdoorPairLandsOnItsReference) {
   const auto r = run_command(
       {kAditMap, "align", kReal + "/small_gicp/source.ply", kReal + "/small_gicp/target.ply",
-       "--normal-radius", "1.5", "--fpfh-radius", "3", "--icp-voxel", "0.25",
-       "--icp-normal-radius", "1.5", "--reference", kReal + "/small_gicp/T_target_source.txt"},
+       "--normal-radius", "1.5", "--fpfh-radius", "3", "--icp-voxel", "0.25", "--icp-normal-radius",
+       "1.5", "--reference", kReal + "/small_gicp/T_target_source.txt"},
       600);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   double dt = 1e9, dr = 1e9;
@@ -32,6 +32,7 @@ TEST(MapAlign, RealOutdoorPairLandsOnItsReference) {
 }
 
 TEST(MapAlign, MissingFileIsAUsageError) {
-  const auto r = run_command({kAditMap, "align", "/nonexistent.ply", kReal + "/small_gicp/target.ply"});
+  const auto r =
+      run_command({kAditMap, "align", "/nonexistent.ply", kReal + "/small_gicp/target.ply"});
   EXPECT_EQ(r.exit_code, 2);
 }

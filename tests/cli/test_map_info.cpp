@@ -27,8 +27,8 @@ fs::path temp_file(const std::string& name, const std::string& content) {
 }  // namespace
 
 TEST(MapInfo, PrintsFormatCountBoundsForRealScans) {
-  const auto r = run_command({kAditMap, "info", kReal + "/pcl_room/room_scan1.pcd",
-                              kReal + "/small_gicp/source.ply"});
+  const auto r = run_command(
+      {kAditMap, "info", kReal + "/pcl_room/room_scan1.pcd", kReal + "/small_gicp/source.ply"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("pcd (binary_compressed)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("ply (binary_little_endian"), std::string::npos) << r.out;
@@ -37,8 +37,7 @@ TEST(MapInfo, PrintsFormatCountBoundsForRealScans) {
 }
 
 TEST(MapInfo, JsonCarriesDoublePrecisionBoundsOfUtmTerrain) {
-  const auto r =
-      run_command({kAditMap, "info", "--json", kReal + "/pcl_terrain/samp11-utm.pcd"});
+  const auto r = run_command({kAditMap, "info", "--json", kReal + "/pcl_terrain/samp11-utm.pcd"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j.size(), 1u);

@@ -37,8 +37,7 @@ CommandResult run_command(const std::vector<std::string>& argv, double timeout_s
     close(err_pipe[0]);
     throw std::runtime_error("cannot start " + argv.front());
   }
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
   int open_fds = 2;
   char buf[65536];

@@ -31,8 +31,8 @@ adit::PointCloud small_cloud() {
 }
 
 std::string bytes_of(const adit::PointCloud& c, Format f, const WriteOptions& o) {
-  const fs::path p = fs::temp_directory_path() / ("adit_hostile_" + std::to_string(getpid()) +
-                                                  "." + std::string(format_name(f)));
+  const fs::path p = fs::temp_directory_path() / ("adit_hostile_" + std::to_string(getpid()) + "." +
+                                                  std::string(format_name(f)));
   write_cloud(p, c, f, o);
   std::ifstream in(p, std::ios::binary);
   std::stringstream ss;
@@ -68,7 +68,8 @@ std::vector<Variant> variants() {
   });
   add("las 1.2", Format::las, [](WriteOptions& o) { o.las_minor_version = 2; });
   add("las 1.4", Format::las, [](WriteOptions& o) { o.las_minor_version = 4; });
-  add("xyz", Format::xyz, [](WriteOptions&) {}, true);
+  add(
+      "xyz", Format::xyz, [](WriteOptions&) {}, true);
   return v;
 }
 

@@ -29,7 +29,8 @@ TEST(Tum, RoundTripKeepsMicrometres) {
 }
 
 TEST(Tum, SkipsCommentsAndCrlf) {
-  const auto t = parse_tum("# t x y z qx qy qz qw\r\n0 1 2 3 0 0 0 1\r\n\r\n1 1 2 3 0 0 0 1\r\n", "a");
+  const auto t =
+      parse_tum("# t x y z qx qy qz qw\r\n0 1 2 3 0 0 0 1\r\n\r\n1 1 2 3 0 0 0 1\r\n", "a");
   ASSERT_EQ(t.size(), 2u);
   EXPECT_DOUBLE_EQ(t.poses[1].t, 1.0);
 }

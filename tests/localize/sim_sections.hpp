@@ -52,8 +52,9 @@ inline std::pair<double, double> grid_error(const Eigen::Isometry3d& T_map_scan,
                                             const Eigen::Isometry3d& T_grid_scan) {
   const Eigen::Vector3d t = package_origin + T_map_scan.translation();
   const double dt = (t - T_grid_scan.translation()).norm();
-  const double dr = Eigen::AngleAxisd(T_map_scan.linear().transpose() * T_grid_scan.linear())
-                        .angle() * 180.0 / 3.14159265358979323846;
+  const double dr =
+      Eigen::AngleAxisd(T_map_scan.linear().transpose() * T_grid_scan.linear()).angle() * 180.0 /
+      3.14159265358979323846;
   return {dt, dr};
 }
 

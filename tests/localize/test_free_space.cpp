@@ -61,9 +61,9 @@ TEST(FreeSpace, RaysInsideTheDriftPassAndRaysThroughItsWallDoNot) {
 
 TEST(FreeSpace, NoRayOriginsMeansNothingToTest) {
   const OccupancyGrid grid(drift_walls(), 0.5);
-  EXPECT_EQ(free_space_violation({Eigen::Vector3f(1, 1, 1)}, {}, {}, Eigen::Isometry3d::Identity(),
-                                 grid),
-            0.0);
+  EXPECT_EQ(
+      free_space_violation({Eigen::Vector3f(1, 1, 1)}, {}, {}, Eigen::Isometry3d::Identity(), grid),
+      0.0);
 }
 
 TEST(Verification, TruePoseScoresHighWrongPosesLow) {
@@ -99,8 +99,9 @@ TEST(Verification, TruePoseScoresHighWrongPosesLow) {
   Eigen::Isometry3d flipped = truth;
   flipped.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).matrix();
   flipped.translation() = Eigen::Vector3d(12, 4, 0);
-  EXPECT_GT(verify_hypothesis(scan, scan_normals, origins, flipped, index, map_normals, grid).support,
-            0.95);
+  EXPECT_GT(
+      verify_hypothesis(scan, scan_normals, origins, flipped, index, map_normals, grid).support,
+      0.95);
   // Shifted 0.3 m across the drift: points off the walls by more than the tight distance.
   Eigen::Isometry3d off = truth;
   off.translation().y() += 0.3;

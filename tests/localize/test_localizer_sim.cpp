@@ -66,11 +66,12 @@ TEST_F(LocalizerSim, SectionsLocalizeOrAreHonestlyRefused) {
       for (const auto& st : r.timing) std::printf("  %s %.0f", st.stage.c_str(), st.ms);
       std::printf("\n");
       const auto [dt, dr] = test::grid_error(r.T_map_scan, package_->origin(), s.T_grid_scan);
-      std::printf("%-22s %-7s localized=%d reason=%-10s err %.3f m %.2f deg ratio %.2f "
-                  "score %.2f  %.0f ms\n",
-                  s.id.c_str(), gravity ? "4dof" : "6dof", r.localized,
-                  std::string(localize::reason_name(r.reason)).c_str(), dt, dr, r.ambiguity_ratio,
-                  r.hypotheses.empty() ? 0.0 : r.hypotheses[0].score, r.total_ms);
+      std::printf(
+          "%-22s %-7s localized=%d reason=%-10s err %.3f m %.2f deg ratio %.2f "
+          "score %.2f  %.0f ms\n",
+          s.id.c_str(), gravity ? "4dof" : "6dof", r.localized,
+          std::string(localize::reason_name(r.reason)).c_str(), dt, dr, r.ambiguity_ratio,
+          r.hypotheses.empty() ? 0.0 : r.hypotheses[0].score, r.total_ms);
       if (!s.in_map) {
         ++negatives;
         EXPECT_FALSE(r.localized) << "a scan from a drift not in the map was localized";

@@ -17,13 +17,16 @@ Hypothesis hyp(double score) {
 VerdictInput input(std::vector<double> scores, const Matrix6d& H) {
   VerdictInput in;
   for (double s : scores) in.hypotheses.push_back(hyp(s));
-  in.information = make_information(H, 5000, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity() * 4.0);
+  in.information =
+      make_information(H, 5000, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity() * 4.0);
   in.sigma = 0.03;
   in.points_per_cell = 10;
   return in;
 }
 
-Matrix6d well_constrained() { return Matrix6d::Identity() * 2000.0; }
+Matrix6d well_constrained() {
+  return Matrix6d::Identity() * 2000.0;
+}
 
 }  // namespace
 

@@ -35,9 +35,10 @@ class UnsupportedFormat : public ReadError {
 struct ReadResult {
   PointCloud cloud;
   Format format = Format::xyz;
-  std::string encoding;             ///< e.g. "binary_compressed", "binary_little_endian 1.0", "LAS 1.4 PDRF 6"
+  std::string encoding;  ///< e.g. "binary_compressed", "binary_little_endian 1.0", "LAS 1.4 PDRF 6"
   std::vector<std::string> fields;  ///< every field/property/column the file declares
-  std::uint64_t declared_points = 0;  ///< the count the header states (points read for header-less text)
+  std::uint64_t declared_points =
+      0;  ///< the count the header states (points read for header-less text)
   std::uint64_t dropped_nonfinite = 0;
 };
 

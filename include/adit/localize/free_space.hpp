@@ -13,10 +13,10 @@
 namespace adit::localize {
 
 struct FreeSpaceConfig {
-  double voxel = 0.5;          ///< m, edge of the occupancy voxels
-  double skip_start = 0.5;     ///< m of each ray ignored next to the sensor
-  double skip_end = 1.0;       ///< m of each ray ignored before its end point (the wall it hit)
-  int max_rays = 600;          ///< rays tested per hypothesis (evenly strided over the scan)
+  double voxel = 0.5;       ///< m, edge of the occupancy voxels
+  double skip_start = 0.5;  ///< m of each ray ignored next to the sensor
+  double skip_end = 1.0;    ///< m of each ray ignored before its end point (the wall it hit)
+  int max_rays = 600;       ///< rays tested per hypothesis (evenly strided over the scan)
   /// Rays meeting their surface at a grazing angle run inside its voxels for metres before
   /// they end; only rays with |cos(ray, normal)| at least this are tested (when normals exist).
   double min_incidence_cos = 0.5;
@@ -47,8 +47,7 @@ struct RayOrigins {
 /// `normals` (scan frame) is empty or one per point (NaN: ray not tested).
 /// Returns 0 when there are no ray origins (nothing to test).
 double free_space_violation(const registration::Points& scan, const registration::Normals& normals,
-                            const RayOrigins& origins,
-                            const Eigen::Isometry3d& T_map_scan, const OccupancyGrid& grid,
-                            const FreeSpaceConfig& config = {});
+                            const RayOrigins& origins, const Eigen::Isometry3d& T_map_scan,
+                            const OccupancyGrid& grid, const FreeSpaceConfig& config = {});
 
 }  // namespace adit::localize

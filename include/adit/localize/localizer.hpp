@@ -26,14 +26,14 @@ struct Prior {
 
 /// Per-request options (the server's query parameters / options JSON).
 struct LocalizeOptions {
-  bool gravity_aligned = false;   ///< the scan's z is up: search x, y, z, yaw only
-  std::optional<Prior> prior;     ///< restrict the search to this sphere
-  std::string zone;               ///< or to this named zone of the map package
-  int max_hypotheses = 5;         ///< distinct candidates returned
-  int timeout_ms = 30000;         ///< wall-clock budget; past it, reason `timeout`
-  double tolerance_m = 0.3;       ///< 1σ along a degenerate direction still accepted
+  bool gravity_aligned = false;  ///< the scan's z is up: search x, y, z, yaw only
+  std::optional<Prior> prior;    ///< restrict the search to this sphere
+  std::string zone;              ///< or to this named zone of the map package
+  int max_hypotheses = 5;        ///< distinct candidates returned
+  int timeout_ms = 30000;        ///< wall-clock budget; past it, reason `timeout`
+  double tolerance_m = 0.3;      ///< 1σ along a degenerate direction still accepted
   double tolerance_deg = 1.0;
-  std::uint64_t seed = 1;         ///< results are deterministic per seed
+  std::uint64_t seed = 1;  ///< results are deterministic per seed
 };
 
 /// Inputs the caller got wrong (too few points, bad zone name, ...): HTTP 422 / CLI 2.

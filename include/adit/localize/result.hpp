@@ -28,8 +28,8 @@ struct GridPose {
 
 struct Hypothesis {
   Eigen::Isometry3d T_map_scan = Eigen::Isometry3d::Identity();
-  double score = 0;          ///< verification score, higher is better
-  double fitness = 0;        ///< share of scan points within the tight distance of the map
+  double score = 0;    ///< verification score, higher is better
+  double fitness = 0;  ///< share of scan points within the tight distance of the map
   double inlier_rmse_m = 0;
   int inliers = 0;
   double free_space_violation = 0;  ///< share of scan rays passing through map rock
@@ -39,8 +39,10 @@ struct Quality {
   double inlier_rmse_m = 0;
   double fitness = 0;
   int inliers = 0;
-  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();  ///< x y z roll pitch yaw; m², rad²
-  std::vector<std::string> degenerate_directions;  ///< e.g. "x", "yaw", or an axis like "along 0.71,0.70,0.00"
+  Eigen::Matrix<double, 6, 6> covariance =
+      Eigen::Matrix<double, 6, 6>::Zero();  ///< x y z roll pitch yaw; m², rad²
+  std::vector<std::string>
+      degenerate_directions;  ///< e.g. "x", "yaw", or an axis like "along 0.71,0.70,0.00"
 };
 
 struct TimedPose {

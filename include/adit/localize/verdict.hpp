@@ -31,11 +31,11 @@ struct Verdict {
 };
 
 struct VerdictInput {
-  std::vector<Hypothesis> hypotheses;  ///< verified, best first, pairwise distinct
+  std::vector<Hypothesis> hypotheses;     ///< verified, best first, pairwise distinct
   registration::Information information;  ///< of the best hypothesis' final ICP
-  double sigma = 0.05;              ///< m, residual scale (the best's inlier RMSE)
-  double points_per_cell = 1.0;     ///< scan points per correlation cell (>= 1)
-  double tolerance_m = 0.3;         ///< 1σ accepted along a weak direction
+  double sigma = 0.05;                    ///< m, residual scale (the best's inlier RMSE)
+  double points_per_cell = 1.0;           ///< scan points per correlation cell (>= 1)
+  double tolerance_m = 0.3;               ///< 1σ accepted along a weak direction
   double tolerance_deg = 1.0;
 };
 

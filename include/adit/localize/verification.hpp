@@ -23,19 +23,19 @@ struct VerificationConfig {
 };
 
 struct Verification {
-  double support = 0;     ///< share of scan points supported (distance and normal)
-  double coverage = 0;    ///< share of the scan's occupied coverage cells with support
-  double violation = 0;   ///< share of tested rays through map rock
-  double rmse = 0;        ///< m, point-to-plane RMS over supported points
+  double support = 0;    ///< share of scan points supported (distance and normal)
+  double coverage = 0;   ///< share of the scan's occupied coverage cells with support
+  double violation = 0;  ///< share of tested rays through map rock
+  double rmse = 0;       ///< m, point-to-plane RMS over supported points
   int supported = 0;
-  double score = 0;       ///< support * coverage-weighted * free-space factor, in [0, 1]
+  double score = 0;  ///< support * coverage-weighted * free-space factor, in [0, 1]
 };
 
 /// `scan` and `scan_normals` in the scan's frame (normals may have NaN entries: skipped);
 /// `map_normals` one per map point.
 Verification verify_hypothesis(const registration::Points& scan,
-                               const registration::Normals& scan_normals,
-                               const RayOrigins& origins, const Eigen::Isometry3d& T_map_scan,
+                               const registration::Normals& scan_normals, const RayOrigins& origins,
+                               const Eigen::Isometry3d& T_map_scan,
                                const registration::PointIndex& map,
                                const registration::Normals& map_normals,
                                const OccupancyGrid& occupancy,
