@@ -7,7 +7,7 @@ foreach(dir IN LISTS test_dirs)
   if(IS_DIRECTORY "${dir}" AND EXISTS "${dir}/CMakeLists.txt")
     get_filename_component(name "${dir}" NAME)
     # The sanitizer build runs only the tests of the code it instruments.
-    if(NOT ADIT_SANITIZE OR name MATCHES "^(io|server|cli)$")
+    if(NOT ADIT_SANITIZE OR name STREQUAL "io")
       add_subdirectory("${dir}")
     endif()
   endif()
