@@ -46,11 +46,7 @@ void Session::do_read() {
 void Session::on_header(beast::error_code ec) {
   if (state_ == State::closed) return;
   if (ec) {
-    if (ec == http::error::body_limit) {
-      return fail_early(http::status::payload_too_large,
-                        "the request body is larger than this server's limit of " +
-                            std::to_string(ctx_.transport.body_limit) + " bytes");
-    }
+    if (ec == http::error::body_limit) return fail_body_too_large();
     if (ec == http::error::header_limit) {
       return fail_early(http::status::request_header_fields_too_large,
                         "the request header is larger than " +
@@ -81,6 +77,12 @@ void Session::on_header(beast::error_code ec) {
   read_body();
 }
 
+void Session::fail_body_too_large() {
+  fail_early(http::status::payload_too_large,
+             "the request body is larger than this server's limit of " +
+                 std::to_string(ctx_.transport.body_limit) + " bytes");
+}
+
 void Session::read_body() {
   http::async_read(
       stream_, buffer_, *parser_,
@@ -90,11 +92,7 @@ void Session::read_body() {
 void Session::on_body(beast::error_code ec) {
   if (state_ == State::closed) return;
   if (ec) {
-    if (ec == http::error::body_limit) {
-      return fail_early(http::status::payload_too_large,
-                        "the request body is larger than this server's limit of " +
-                            std::to_string(ctx_.transport.body_limit) + " bytes");
-    }
+    if (ec == http::error::body_limit) return fail_body_too_large();
     if (closed_by_peer(ec)) return close();  // stalled (timeout) or gone mid-body
     return fail_early(http::status::bad_request, "malformed HTTP request body: " + ec.message());
   }

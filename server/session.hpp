@@ -58,6 +58,7 @@ class Session : public std::enable_shared_from_this<Session> {
   void dispatch();
   void send(Response response);
   void on_write(beast::error_code ec, bool close);
+  void fail_body_too_large();  // 413 whether the header or the body crossed the limit
   void fail_early(http::status status, const std::string& detail);
   void linger();
   void drain();
