@@ -456,6 +456,21 @@ def main():
           f"{f(mp['load_ms'] / 1000)} (package {f(mp['package_load_ms'] / 1000)}) | "
           f"{f(sc.get('simulate_s'), 0) if sc.get('simulate_s') else 'cached'} |")
     w("")
+    if res.get("map_packages"):
+        w("Map packages (`bench/map/bench_map`, best of 3 loads; targets: pack ≤ 30 s, load ≤ 0.5 s "
+          "for ~1e5 points). *Load* maps the file, checks every checksum, restores the stored FPFH "
+          "index and builds the point kd-tree and the occupancy octree; the last column is the "
+          "same load when the FPFH index has to be built instead (a loader asking for another "
+          "index config, or a package without one).\n")
+        w("| input | input points | package | pack (s): downsample / normals / FPFH / occupancy / "
+          "write | load (s) | load building the FPFH index (s) |\n|---|---|---|---|---|---|")
+        for mp in res["map_packages"]:
+            b = mp["build_seconds"]
+            w(f"| {mp['name']} | {mp['input_points']} | {mp['map_points']} points, "
+              f"{mp['file_bytes'] / 1e6:.1f} MB | {f(mp['pack_seconds'], 1)}: {f(b['downsample'])} / "
+              f"{f(b['normals'])} / {f(b['fpfh'])} / {f(b['occupancy'])} / {f(mp['write_seconds'])} | "
+              f"{f(mp['load_seconds'])} | {f(mp['load_seconds_building_feature_index'])} |")
+        w("")
 
     # Real pairs
     real = [r for r in res["runs"] if r.get("real")]

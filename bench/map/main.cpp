@@ -8,7 +8,8 @@
 // cross-cuts, sampled every 0.2 m, with a mapping trajectory along every drift). With
 // --cloud it packs that cloud (e.g. the simulator's demo map, in grid coordinates).
 // Prints JSON (and writes it to --out): build time per stage, write time, load time with
-// indices (point kd-tree, FPFH index, octree) and without, file size. Targets (issue 5):
+// indices (point kd-tree, FPFH index restored from the package, octree) and without, the
+// same load when the FPFH index has to be built instead, file size. Targets (issue 5):
 // pack <= 30 s, load <= 0.5 s on 2 cores for ~1e5 points.
 
 #include <chrono>
@@ -99,8 +100,8 @@ int main(int argc, char** argv) {
   config.downsample.voxel_size = voxel;
   auto t0 = Clock::now();
   adit::map::BuildStats stats;
-  const adit::map::MapContents contents =
-      adit::map::build_map(cloud, traj, crs, config, {}, &stats);
+  adit::map::MapContents contents = adit::map::build_map(cloud, traj, crs, config, {}, &stats);
+  contents.feature_index->trees = feature_trees;
   const double build_s = since(t0);
   const auto path = std::filesystem::temp_directory_path() / "adit_bench_map.adm";
   t0 = Clock::now();
@@ -108,7 +109,9 @@ int main(int argc, char** argv) {
   const double write_s = since(t0);
   // Load with everything (as the server does), then bare (map + checksums only).
   double load_s = 1e9, bare_s = 1e9, point_s = 1e9, feature_s = 1e9, octree_s = 1e9;
+  double rebuild_s = 1e9;
   std::size_t loaded = 0;
+  std::string source;
   for (int rep = 0; rep < 3; ++rep) {
     t0 = Clock::now();
     adit::map::LoadOptions full;
@@ -116,6 +119,13 @@ int main(int argc, char** argv) {
     const adit::map::MapPackage m(path, full);
     load_s = std::min(load_s, since(t0));
     loaded = m.size();
+    source = m.feature_index_source() == adit::map::IndexSource::restored ? "restored" : "built";
+    // The same load when the stored index does not fit the loader's config: built at load.
+    adit::map::LoadOptions other = full;
+    other.feature_index.trees = feature_trees + 1;
+    t0 = Clock::now();
+    const adit::map::MapPackage r(path, other);
+    rebuild_s = std::min(rebuild_s, since(t0));
     adit::map::LoadOptions bare;
     bare.build_point_index = bare.build_feature_index = bare.load_occupancy = false;
     t0 = Clock::now();
@@ -151,6 +161,8 @@ int main(int argc, char** argv) {
       {"write_seconds", write_s},
       {"load_seconds", load_s},
       {"feature_index_trees", feature_trees},
+      {"feature_index_source", source},
+      {"load_seconds_building_feature_index", rebuild_s},
       {"load_seconds_without_indices", bare_s},
       {"load_seconds_extra",
        {{"point_index", point_s}, {"feature_index", feature_s}, {"octree", octree_s}}},

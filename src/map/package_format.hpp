@@ -4,6 +4,8 @@
 
 #include <bit>
 #include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -74,6 +76,14 @@ Layout parse_layout(std::span<const std::byte> bytes, const std::string& name,
                     std::vector<ChecksumCheck>* checks);
 
 std::string section_name(const SectionEntry& s);
+
+/// 1 where a descriptor (column) is valid, i.e. not all zero; the FPFH index skips the rest.
+std::vector<std::uint8_t> valid_features(const Eigen::Ref<const registration::Features>& f);
+
+/// The FPFH index config as the JSON header records it, and back (nullopt when `j` is not
+/// a config this version knows).
+nlohmann::json index_config_json(const registration::FeatureIndexConfig& c);
+std::optional<registration::FeatureIndexConfig> index_config_from_json(const nlohmann::json& j);
 std::string_view dtype_name(std::uint32_t dtype);
 
 }  // namespace adit::map::detail

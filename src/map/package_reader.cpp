@@ -1,9 +1,11 @@
 #include <octomap/OcTree.h>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <istream>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <streambuf>
 
 #include "adit/io/mapped_file.hpp"
@@ -40,6 +42,8 @@ struct MapPackage::Impl {
   std::unique_ptr<octomap::OcTree> octree;
   std::optional<registration::PointIndex> index;
   std::optional<registration::FeatureIndex> feature_index;
+  IndexSource feature_index_source = IndexSource::none;
+  std::optional<registration::FeatureIndexConfig> stored_index_config;
   std::vector<std::uint8_t> feature_valid;
 
   explicit Impl(const std::filesystem::path& p) : path(p), file(p) {}
@@ -82,6 +86,10 @@ struct MapPackage::Impl {
       if (!origin.allFinite()) fail("JSON header: origin is not finite");
       crs = geo::Crs::parse(j.at("crs").at("code").get<std::string>());
       zones = detail::zones_from_json(j.value("zones", nlohmann::json::array()));
+      if (const auto fi = j.find("feature_index"); fi != j.end()) {
+        stored_index_config = detail::index_config_from_json(*fi);
+        if (!stored_index_config) fail("JSON header: feature_index is not an index config");
+      }
       if (j.at("counts").at("points").get<std::uint64_t>() != points.size())
         fail("JSON header's point count disagrees with the points section");
     } catch (const nlohmann::json::exception& e) {
@@ -93,13 +101,67 @@ struct MapPackage::Impl {
     }
   }
 
+  // OcTree::readBinary would print its header to stderr; the header (written by
+  // writeBinary) is read here and the node data handed to readBinaryData.
   void load_octree() {
     if (occupancy.empty()) return;
     SpanBuffer buf(occupancy);
     std::istream in(&buf);
-    auto tree = std::make_unique<octomap::OcTree>(0.1);
-    if (!tree->readBinary(in)) fail("occupancy section is not an OctoMap binary stream");
+    std::string line, id;
+    std::getline(in, line);
+    if (line.rfind("# Octomap OcTree binary file", 0) != 0)
+      fail("occupancy section is not an OctoMap binary stream");
+    std::size_t nodes = 0;
+    double resolution = 0.0;
+    bool data = false;
+    while (!data && std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream fields(line);
+      std::string key;
+      fields >> key;
+      if (key == "id")
+        fields >> id;
+      else if (key == "size")
+        fields >> nodes;
+      else if (key == "res")
+        fields >> resolution;
+      else if (key == "data")
+        data = true;
+      else
+        fail("occupancy section: unknown OctoMap header line '" + line + "'");
+      if (fields.fail()) fail("occupancy section: malformed OctoMap header line '" + line + "'");
+    }
+    if (!data || id != "OcTree" || !(resolution > 0.0) || !std::isfinite(resolution))
+      fail("occupancy section: OctoMap header lacks an OcTree id, resolution or data line");
+    auto tree = std::make_unique<octomap::OcTree>(resolution);
+    if (nodes > 0) tree->readBinaryData(in);
+    if (!in || tree->size() != nodes)
+      fail("occupancy section: OctoMap data holds " + std::to_string(tree->size()) +
+           " nodes, its header says " + std::to_string(nodes));
     octree = std::move(tree);
+  }
+
+  void load_feature_index(const LoadOptions& options, const registration::Features& features) {
+    const auto* stored = find("fpfh_index");
+    const bool same_config = stored_index_config &&
+                             stored_index_config->search == options.feature_index.search &&
+                             stored_index_config->trees == options.feature_index.trees &&
+                             stored_index_config->leaf_size == options.feature_index.leaf_size;
+    if (stored && stored->size > 0 && same_config) {
+      const auto bytes = file.bytes().subspan(stored->offset, stored->size);
+      const auto* b = reinterpret_cast<const std::uint8_t*>(bytes.data());
+      try {
+        feature_index =
+            registration::FeatureIndex::restore(features, feature_valid, options.feature_index,
+                                                std::vector<std::uint8_t>(b, b + bytes.size()));
+      } catch (const std::invalid_argument& e) {
+        fail(std::string("section fpfh_index does not fit the package's descriptors: ") + e.what());
+      }
+      feature_index_source = IndexSource::restored;
+      return;
+    }
+    feature_index.emplace(features, feature_valid, options.feature_index);
+    feature_index_source = IndexSource::built;
   }
 };
 
@@ -132,13 +194,10 @@ MapPackage::MapPackage(const std::filesystem::path& path, const LoadOptions& opt
   if (options.build_point_index && !m.points.empty())
     m.index.emplace(registration::Points(m.points.begin(), m.points.end()));
   const auto features = this->features();
-  m.feature_valid.resize(m.points.size());
-  for (Eigen::Index i = 0; i < features.cols(); ++i)
-    m.feature_valid[i] = features.col(i).cwiseAbs().sum() > 0.f;
+  m.feature_valid = detail::valid_features(features);
   if (options.build_feature_index &&
       std::find(m.feature_valid.begin(), m.feature_valid.end(), 1) != m.feature_valid.end())
-    m.feature_index.emplace(registration::Features(features), m.feature_valid,
-                            options.feature_index);
+    m.load_feature_index(options, registration::Features(features));
 }
 
 MapPackage::~MapPackage() = default;
@@ -217,6 +276,10 @@ const registration::PointIndex& MapPackage::point_index() const {
 const registration::FeatureIndex& MapPackage::feature_index() const {
   if (!impl_->feature_index) throw std::logic_error("map package loaded without its feature index");
   return *impl_->feature_index;
+}
+
+IndexSource MapPackage::feature_index_source() const {
+  return impl_->feature_index_source;
 }
 
 const std::vector<std::uint8_t>& MapPackage::feature_valid() const {

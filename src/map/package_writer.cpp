@@ -76,6 +76,19 @@ void write_package(const std::filesystem::path& path, const MapContents& c) {
     }
   }();
 
+  // The FPFH index is built here, once, so a loader restores it instead of building it.
+  std::vector<std::uint8_t> index_bytes;
+  const auto valid = detail::valid_features(c.features);
+  const bool store_index =
+      c.feature_index && std::find(valid.begin(), valid.end(), 1) != valid.end();
+  if (store_index) {
+    try {
+      index_bytes = registration::FeatureIndex(c.features, valid, *c.feature_index).serialize();
+    } catch (const std::invalid_argument& e) {
+      throw PackageError(std::string("map contents: FPFH index: ") + e.what());
+    }
+  }
+
   static_assert(sizeof(Eigen::Vector3f) == 12);
   const std::vector<Section> sections{
       {"points", DType::f32, 3, c.points.size(), as_bytes(c.points)},
@@ -86,6 +99,7 @@ void write_package(const std::filesystem::path& path, const MapContents& c) {
            std::span<const float>(c.features.data(), static_cast<std::size_t>(c.features.size())))},
       {"viewpoints", DType::f32, 3, c.viewpoints.size(), as_bytes(c.viewpoints)},
       {"occupancy", DType::u8, 1, c.occupancy.size(), std::span<const std::byte>(c.occupancy)},
+      {"fpfh_index", DType::u8, 1, index_bytes.size(), as_bytes(index_bytes)},
   };
 
   // JSON header.
@@ -109,6 +123,7 @@ void write_package(const std::filesystem::path& path, const MapContents& c) {
   j["build"] = parse_object(c.build_json, "build parameters");
   j["provenance"] = parse_object(c.provenance_json, "provenance");
   j["zones"] = detail::zones_to_json(c.zones);
+  if (store_index) j["feature_index"] = detail::index_config_json(*c.feature_index);
   const std::string json = j.dump();
 
   // Layout: header | table | JSON | sections | footer, each start aligned to 64.

@@ -108,7 +108,9 @@ TEST(MapPackage, RoundTripBitForBit) {
   EXPECT_EQ(m.zone("nope"), nullptr);
   // Spans point into the mapping: nothing was copied.
   const auto b = m.sections();
-  ASSERT_EQ(b.size(), 5u);
+  ASSERT_EQ(b.size(), 6u);
+  EXPECT_EQ(b[5].name, "fpfh_index");
+  EXPECT_GT(b[5].size, 0u);
   EXPECT_EQ(b[0].name, "points");
   EXPECT_EQ(b[0].offset % 64, 0u);
   // The point index was built once, at load.
@@ -119,13 +121,66 @@ TEST(MapPackage, RoundTripBitForBit) {
   const adit::registration::Features q = c.features.col(321);
   const auto fnn = m.feature_index().knn(q, 1, -1);
   EXPECT_EQ(fnn.indices(0, 0), 321);
-  // The version id is the whole file's checksum and is deterministic.
-  const fs::path p2 = temp_path("roundtrip2.adm");
-  write_package(p2, c);
-  EXPECT_EQ(MapPackage(p2, raw()).version_id(), m.version_id());
-  EXPECT_EQ(read_all(p), read_all(p2));
+  EXPECT_EQ(m.feature_index_source(), IndexSource::restored);
+  // The version id is the whole file's checksum. FLANN shuffles its randomized trees with
+  // std::random_device, so only the stored index differs between two packs of one map:
+  // without it, the same contents give the same bytes.
+  MapContents d = c;
+  d.feature_index.reset();
+  const fs::path p2 = temp_path("roundtrip2.adm"), p3 = temp_path("roundtrip3.adm");
+  write_package(p2, d);
+  write_package(p3, d);
+  EXPECT_EQ(MapPackage(p2, raw()).version_id(), MapPackage(p3, raw()).version_id());
+  EXPECT_EQ(read_all(p2), read_all(p3));
   EXPECT_EQ(m.version_hex().size(), 8u);
   for (const auto& check : verify_package(p)) EXPECT_TRUE(check.ok()) << check.what;
+}
+
+// The stored FPFH index is restored tree for tree and answers as one built from the same
+// descriptors; a loader asking for another config, or a package without an index, builds it.
+TEST(MapPackage, StoredFeatureIndexIsRestored) {
+  MapContents c = make_contents(2000, 11);
+  for (int i = 0; i < 2000; i += 7) c.features.col(i).setZero();  // invalid descriptors
+  const fs::path p = temp_path("index.adm");
+  write_package(p, c);
+  const MapPackage restored(p, raw());
+  ASSERT_EQ(restored.feature_index_source(), IndexSource::restored);
+  const adit::registration::FeatureIndex built(c.features, restored.feature_valid(), {});
+  EXPECT_EQ(restored.feature_index().size(), built.size());
+  std::mt19937 rng(12);
+  std::normal_distribution<float> g(0.f, 1.f);
+  const adit::registration::Features queries = adit::registration::Features::NullaryExpr(
+      adit::registration::kFpfhBins, 200, [&]() { return std::abs(g(rng)) * 10.f; });
+  // FLANN's randomized trees differ build to build: the restored trees are the stored ones.
+  const auto& stored = restored.sections()[5];
+  const auto file = read_all(p);
+  const std::vector<std::uint8_t> stored_bytes(file.begin() + stored.offset,
+                                               file.begin() + stored.offset + stored.size);
+  EXPECT_EQ(restored.feature_index().serialize(), stored_bytes);
+  const auto a = restored.feature_index().knn(queries, 3, -1);
+  const auto b = built.knn(queries, 3, -1);
+  EXPECT_EQ(a.indices, b.indices);
+  EXPECT_EQ(a.squared_distances, b.squared_distances);
+  EXPECT_NE(restored.header_json().find("\"feature_index\""), std::string::npos);
+
+  LoadOptions other = raw();
+  other.feature_index.trees = 2;
+  const MapPackage rebuilt(p, other);
+  EXPECT_EQ(rebuilt.feature_index_source(), IndexSource::built);
+  EXPECT_EQ(rebuilt.feature_index().config().trees, 2);
+
+  LoadOptions none = raw();
+  none.build_feature_index = false;
+  EXPECT_EQ(MapPackage(p, none).feature_index_source(), IndexSource::none);
+
+  c.feature_index.reset();
+  write_package(p, c);
+  const MapPackage unstored(p, raw());
+  EXPECT_EQ(unstored.sections()[5].size, 0u);
+  EXPECT_EQ(unstored.header_json().find("\"feature_index\""), std::string::npos);
+  EXPECT_EQ(unstored.feature_index_source(), IndexSource::built);
+  EXPECT_EQ(unstored.feature_index().knn(queries, 3, -1).indices,
+            built.knn(queries, 3, -1).indices);
 }
 
 TEST(MapPackage, EmptyOptionalSections) {
@@ -190,7 +245,7 @@ TEST(MapPackage, RefusesABitFlipInEverySection) {
     std::size_t begin, end;
   };
   std::vector<Region> regions{
-      {"header", 0, 64}, {"table", 64, 64 + 5 * 64}, {"footer", bytes.size() - 16, bytes.size()}};
+      {"header", 0, 64}, {"table", 64, 64 + 6 * 64}, {"footer", bytes.size() - 16, bytes.size()}};
   for (const auto& s : m.sections())
     if (s.size) regions.push_back({s.name, s.offset, s.offset + s.size});
   const fs::path f = temp_path("flipped.adm");

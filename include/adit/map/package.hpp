@@ -9,12 +9,14 @@
 //   JSON header    CRS (code, name, WKT), origin (grid coordinates of the map frame's
 //                  0,0,0, double), build parameters, counts, bounds, provenance, zones
 //   sections       points (f32 x3), normals (f32 x3), fpfh (f32 x33), viewpoints (f32 x3),
-//                  occupancy (OctoMap binary stream, bytes)
+//                  occupancy (OctoMap binary stream, bytes), fpfh_index (the FPFH index's
+//                  tree structure, FeatureIndex::serialize bytes; its config in the JSON)
 //   footer         16 bytes: "ADITEND\0", CRC-32C of every byte before the footer (the
 //                  map's version id), CRC of the footer's first 12 bytes
 // Loading maps the file, checks every field and checksum, and exposes the arrays as
-// spans into the mapping (no copy, nothing recomputed); the 3-D point index and the
-// occupancy octree are built once at load.
+// spans into the mapping (no copy, nothing recomputed); the FPFH index is restored from its
+// stored trees (rebuilt only when the loader asks for another index config), the 3-D point
+// index and the occupancy octree are built once at load.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -53,6 +55,10 @@ struct MapContents {
   registration::Features features;   ///< FPFH, 33 x points.size()
   registration::Points viewpoints;   ///< sensor positions used to orient normals (may be empty)
   std::vector<std::byte> occupancy;  ///< octomap::OcTree::writeBinary stream (may be empty)
+  /// The FPFH index stored with the features, so loading restores it instead of building
+  /// it; nullopt stores none. Loaders asking for this config restore it.
+  std::optional<registration::FeatureIndexConfig> feature_index =
+      registration::FeatureIndexConfig{};
   std::vector<Zone> zones;
   std::string build_json = "{}";       ///< build parameters (a JSON object)
   std::string provenance_json = "{}";  ///< input files, georef residuals (a JSON object)
@@ -81,6 +87,13 @@ struct LoadOptions {
 };
 
 enum class Occupancy : std::uint8_t { unknown, free, occupied };
+
+/// Where a loaded package's FPFH index came from.
+enum class IndexSource : std::uint8_t {
+  none,      ///< not loaded (LoadOptions) or no valid descriptor
+  restored,  ///< from the package's fpfh_index section
+  built,     ///< built at load (no stored index, or the loader asked for another config)
+};
 
 class MapPackage {
  public:
@@ -126,6 +139,7 @@ class MapPackage {
   /// The FPFH index over features() (valid descriptors only, see FeatureIndex); throws
   /// std::logic_error when not built.
   const registration::FeatureIndex& feature_index() const;
+  IndexSource feature_index_source() const;
   /// 1 where the descriptor is valid (not all zero), per point.
   const std::vector<std::uint8_t>& feature_valid() const;
 
