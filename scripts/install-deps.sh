@@ -16,12 +16,10 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev curl
   # independent readers and the benchmark peer
   python3 python3-open3d python3-numpy python3-matplotlib
-  # viewer browser test
-  chromium
+  # web viewer: three.js served by adit-server; its browser test (headless chromium
+  # driven through chromedriver by selenium)
+  libjs-three chromium chromium-driver python3-selenium
 )
-# Node.js (for the viewer's browser test) may come from elsewhere than Debian;
-# only ask Debian for it when no node is on PATH.
-command -v node >/dev/null 2>&1 || packages+=(nodejs npm)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -9,6 +9,7 @@
 #include "openapi.hpp"
 #include "problem.hpp"
 #include "result_json.hpp"
+#include "viewer_routes.hpp"
 
 namespace adit::server {
 namespace {
@@ -101,7 +102,7 @@ Upload split_multipart(std::string_view body, const std::string& boundary, Local
 }  // namespace
 
 Handler::Handler(const MapRegistry& maps, Metrics& metrics, HandlerConfig config)
-    : maps_(maps), metrics_(metrics), config_(std::move(config)) {}
+    : maps_(maps), metrics_(metrics), config_(std::move(config)), viewer_(config_.viewer) {}
 
 bool Handler::authorized(const RequestHeader& header) const {
   if (config_.token.empty()) return true;
@@ -118,7 +119,9 @@ bool Handler::authorized(const RequestHeader& header) const {
 std::optional<Response> Handler::check_header(const RequestHeader& header) const {
   const std::string_view target = header.target();
   const std::string_view path = target.substr(0, target.find('?'));
-  if (path == "/healthz" || authorized(header)) return std::nullopt;
+  // The viewer's static files hold no map data: public, so a browser can load the page
+  // and then send the token with its API requests.
+  if (path == "/healthz" || ViewerAssets::handles(path) || authorized(header)) return std::nullopt;
   Response res = problem_response(
       http::status::unauthorized,
       header.find(http::field::authorization) == header.end()
@@ -176,6 +179,12 @@ Routed Handler::route(Request&& req) const {
     } else if (p == "/openapi.json") {
       only(http::verb::get);
       out.response = ok(openapi_document());
+    } else if (ViewerAssets::handles(p)) {
+      only(http::verb::get);
+      out.response = viewer_.serve(p, out.version, out.keep_alive);
+    } else if (p == "/v1/decode") {
+      only(http::verb::post);
+      out.job = decode_job(std::move(req), target, config_.cloud);
     } else if (p == "/v1/maps" || p == "/v1/maps/") {
       only(http::verb::get);
       json list = json::array();
@@ -186,7 +195,7 @@ Routed Handler::route(Request&& req) const {
       const auto slash = rest.find('/');
       const std::string name = rest.substr(0, slash);
       const std::string tail = slash == std::string::npos ? "" : rest.substr(slash);
-      if (tail != "" && tail != "/localize") {
+      if (tail != "" && tail != "/localize" && tail != "/cloud" && tail != "/provenance") {
         throw HttpError(http::status::not_found, "no route " + p);
       }
       map = maps_.find(name);
@@ -199,6 +208,14 @@ Routed Handler::route(Request&& req) const {
       if (tail.empty()) {
         only(http::verb::get);
         out.response = ok(map_summary(*map));
+        name_map(*out.response, map);
+      } else if (tail == "/cloud") {
+        only(http::verb::get);
+        out.response = map_cloud_response(*map, target, config_.cloud, out.version, out.keep_alive);
+        name_map(*out.response, map);
+      } else if (tail == "/provenance") {
+        only(http::verb::get);
+        out.response = ok(provenance_json(*map));
         name_map(*out.response, map);
       } else {
         only(http::verb::post);

@@ -4,22 +4,29 @@
 // the compute pool instead of running it, so I/O threads never localize.
 //
 // Routes: POST /v1/maps/{map}/localize, GET /v1/maps, GET /v1/maps/{map}, GET /healthz,
-// GET /readyz, GET /metrics, GET /openapi.json. Errors are problem+json (problem.hpp).
+// GET /readyz, GET /metrics, GET /openapi.json; for the web viewer GET /, /ui/{file},
+// /vendor/three/{path} (viewer_assets.hpp), GET /v1/maps/{map}/cloud,
+// GET /v1/maps/{map}/provenance, POST /v1/decode (viewer_routes.hpp). Errors are
+// problem+json (problem.hpp).
 
 #include <functional>
 #include <optional>
 #include <string>
 
 #include "http_types.hpp"
+#include "map_cloud.hpp"
 #include "map_registry.hpp"
 #include "metrics.hpp"
 #include "query.hpp"
+#include "viewer_assets.hpp"
 
 namespace adit::server {
 
 struct HandlerConfig {
   std::string token;      ///< bearer token; empty: no authentication
   int retry_after_s = 2;  ///< Retry-After of a 503
+  ViewerConfig viewer;    ///< where the web viewer finds three.js
+  CloudLimits cloud;      ///< decimation limits of the viewer's cloud routes
 };
 
 /// Either a response now, or a job producing it (run on the compute pool).
@@ -56,6 +63,7 @@ class Handler {
   const MapRegistry& maps_;
   Metrics& metrics_;
   HandlerConfig config_;
+  ViewerAssets viewer_;
 };
 
 }  // namespace adit::server

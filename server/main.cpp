@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   config.transport.idle_timeout = o.idle_timeout;
   config.handler.token = o.token;
   config.handler.retry_after_s = o.retry_after_s;
+  config.handler.viewer.three_root = o.three_root;
   try {
     Server server(maps, config);
     const auto endpoint = server.listen(o.host, o.port);

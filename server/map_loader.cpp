@@ -28,6 +28,7 @@ MapEntry load_map(const MapSpec& spec) {
   if (entry.info.contains("crs") && entry.info["crs"].is_object()) entry.info["crs"].erase("wkt");
   entry.info["file"] = spec.file.string();
   entry.info["file_size"] = package->file_size();
+  entry.cloud = MapPoints{package->origin(), package->points(), package};
   auto localizer = std::make_shared<const localize::Localizer>(package);
   entry.localize = [localizer, name = spec.name](const PointCloud& scan,
                                                  const Trajectory& trajectory,

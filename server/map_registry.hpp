@@ -15,6 +15,7 @@
 #include "adit/localize/localizer.hpp"
 #include "adit/localize/result.hpp"
 #include "adit/trajectory.hpp"
+#include "map_cloud.hpp"
 
 namespace adit::server {
 
@@ -26,6 +27,7 @@ struct MapEntry {
   std::string version;  ///< package checksum; every response about this map names it
   nlohmann::json info;  ///< CRS, origin, bounds, counts, build parameters (GET /v1/maps/{map})
   LocalizeFn localize;  ///< const and thread-safe (Localizer::localize)
+  MapPoints cloud;      ///< the points the web viewer draws (may be empty)
 };
 
 class MapRegistry {

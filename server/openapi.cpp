@@ -81,6 +81,88 @@ constexpr const char* kDocument = R"json({
         }
       }
     },
+    "/v1/maps/{map}/cloud": {
+      "get": {
+        "summary": "The map's points for the web viewer, decimated, as binary",
+        "description": "application/x-adit-cloud, little-endian: 8 bytes magic 'ADITPTS1', uint32 count, uint32 total (points before decimation), float64 origin[3] (grid E, N, H of the map frame's 0,0,0), then count x float32 xyz offsets from the origin (map frame: grid east, north, up; metres). Points are evenly spaced picks of the package's points.",
+        "parameters": [
+          {"$ref": "#/components/parameters/map"},
+          {"$ref": "#/components/parameters/max_points"}
+        ],
+        "responses": {
+          "200": {"$ref": "#/components/responses/Cloud"},
+          "400": {"$ref": "#/components/responses/Problem"},
+          "401": {"$ref": "#/components/responses/Problem"},
+          "404": {"$ref": "#/components/responses/Problem"},
+          "405": {"$ref": "#/components/responses/Problem"}
+        }
+      }
+    },
+    "/v1/maps/{map}/provenance": {
+      "get": {
+        "summary": "The map package's provenance and ground control residuals",
+        "parameters": [{"$ref": "#/components/parameters/map"}],
+        "responses": {
+          "200": {"description": "What the package was built from; control_points is empty when it records no georeferencing.", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Provenance"}}}},
+          "401": {"$ref": "#/components/responses/Problem"},
+          "404": {"$ref": "#/components/responses/Problem"},
+          "405": {"$ref": "#/components/responses/Problem"}
+        }
+      }
+    },
+    "/v1/decode": {
+      "post": {
+        "summary": "Decode a scan file into the viewer's binary cloud",
+        "description": "The body is a scan file as localize takes it (application/octet-stream; LAS, PLY, PCD, XYZ). The answer is application/x-adit-cloud (see /v1/maps/{map}/cloud) in the scan's own frame: origin and offsets as the file holds them, so a page can draw the scan at a returned T_map_scan.",
+        "parameters": [
+          {"name": "format", "in": "query", "schema": {"type": "string", "enum": ["las", "laz", "pcd", "ply", "xyz", "csv", "txt", "pts", "e57"]}, "description": "Overrides format detection."},
+          {"$ref": "#/components/parameters/max_points"}
+        ],
+        "requestBody": {"required": true, "content": {"application/octet-stream": {"schema": {"type": "string", "format": "binary"}}}},
+        "responses": {
+          "200": {"$ref": "#/components/responses/Cloud"},
+          "400": {"$ref": "#/components/responses/Problem"},
+          "401": {"$ref": "#/components/responses/Problem"},
+          "405": {"$ref": "#/components/responses/Problem"},
+          "413": {"$ref": "#/components/responses/Problem"},
+          "415": {"$ref": "#/components/responses/Problem"},
+          "422": {"$ref": "#/components/responses/Problem"},
+          "500": {"$ref": "#/components/responses/Problem"},
+          "503": {"$ref": "#/components/responses/Busy"}
+        }
+      }
+    },
+    "/": {
+      "get": {
+        "summary": "The web viewer (no token needed: it holds no map data)",
+        "responses": {
+          "200": {"description": "The viewer page.", "content": {"text/html": {"schema": {"type": "string"}}}},
+          "405": {"$ref": "#/components/responses/Problem"}
+        }
+      }
+    },
+    "/ui/{file}": {
+      "get": {
+        "summary": "The web viewer's own files (compiled into the server; no token needed)",
+        "parameters": [{"name": "file", "in": "path", "required": true, "schema": {"type": "string"}, "description": "e.g. viewer.js, viewer.css, provenance.html"}],
+        "responses": {
+          "200": {"description": "The file.", "content": {"text/html": {"schema": {"type": "string"}}, "text/javascript": {"schema": {"type": "string"}}, "text/css": {"schema": {"type": "string"}}}},
+          "404": {"$ref": "#/components/responses/Problem"},
+          "405": {"$ref": "#/components/responses/Problem"}
+        }
+      }
+    },
+    "/vendor/three/{path}": {
+      "get": {
+        "summary": "three.js files for the viewer, from the server's --three-root (Debian libjs-three); no token needed",
+        "parameters": [{"name": "path", "in": "path", "required": true, "schema": {"type": "string"}, "description": "A .js file below the three.js root, e.g. build/three.module.js (may contain '/'; never '..')."}],
+        "responses": {
+          "200": {"description": "The file.", "content": {"text/javascript": {"schema": {"type": "string"}}}},
+          "404": {"$ref": "#/components/responses/Problem"},
+          "405": {"$ref": "#/components/responses/Problem"}
+        }
+      }
+    },
     "/healthz": {
       "get": {
         "summary": "Liveness: the process answers (no token needed)",
@@ -124,10 +206,12 @@ constexpr const char* kDocument = R"json({
   },
   "components": {
     "parameters": {
-      "map": {"name": "map", "in": "path", "required": true, "schema": {"type": "string"}, "description": "A map name given to adit-server --map NAME=FILE."}
+      "map": {"name": "map", "in": "path", "required": true, "schema": {"type": "string"}, "description": "A map name given to adit-server --map NAME=FILE."},
+      "max_points": {"name": "max_points", "in": "query", "schema": {"type": "integer", "minimum": 1, "maximum": 2000000}, "description": "At most this many points are sent (default 300000), evenly spaced over the cloud."}
     },
     "responses": {
       "Problem": {"description": "RFC 9457 problem details.", "content": {"application/problem+json": {"schema": {"$ref": "#/components/schemas/Problem"}}}},
+      "Cloud": {"description": "Points as application/x-adit-cloud (40-byte header with the float64 origin, then float32 xyz offsets).", "content": {"application/x-adit-cloud": {"schema": {"type": "string", "format": "binary"}}}},
       "Busy": {"description": "The compute queue is full; retry after the Retry-After seconds.", "headers": {"Retry-After": {"schema": {"type": "integer"}}}, "content": {"application/problem+json": {"schema": {"$ref": "#/components/schemas/Problem"}}}}
     },
     "schemas": {
@@ -170,6 +254,35 @@ constexpr const char* kDocument = R"json({
           "bounds": {"type": "object"},
           "counts": {"type": "object"},
           "parameters": {"type": "object"}
+        }
+      },
+      "Provenance": {
+        "type": "object",
+        "required": ["map", "map_version", "provenance", "control_points", "georef_rms"],
+        "properties": {
+          "map": {"type": "string"},
+          "map_version": {"type": "string"},
+          "crs": {"type": "object", "nullable": true},
+          "origin": {"type": "array", "items": {"type": "number"}, "nullable": true},
+          "provenance": {"type": "object", "description": "As stored in the package: tool, created_utc, inputs, georef (the adit-map georef report) when packed with --georef-report."},
+          "control_points": {
+            "type": "array",
+            "items": {
+              "type": "object",
+              "required": ["id", "role", "dE", "dN", "dH", "d3d", "loo_d3d"],
+              "properties": {
+                "id": {"type": "string"},
+                "role": {"type": "string", "description": "control, check or outlier"},
+                "dE": {"type": "number", "nullable": true},
+                "dN": {"type": "number", "nullable": true},
+                "dH": {"type": "number", "nullable": true},
+                "d3d": {"type": "number", "nullable": true},
+                "loo_d3d": {"type": "number", "nullable": true, "description": "Leave-one-out 3-D residual; null where the rest cannot be fitted."}
+              }
+            },
+            "description": "Grid residuals of the georeferencing fit, metres."
+          },
+          "georef_rms": {"type": "object", "nullable": true, "description": "fit_3d, fit_horizontal, fit_vertical, leave_one_out_3d, check_3d (metres)."}
         }
       },
       "Vector3": {"type": "array", "items": {"type": "number"}, "minItems": 3, "maxItems": 3},

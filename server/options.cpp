@@ -64,7 +64,7 @@ ParsedOptions parse_options(int argc, const char* const* argv) {
   CLI::App app{
       "adit-server: localizes LiDAR scans against georeferenced mine map packages over "
       "HTTP/JSON.\nEndpoints: POST /v1/maps/{map}/localize, GET /v1/maps, GET /v1/maps/{map}, "
-      "GET /healthz, GET /readyz, GET /metrics, GET /openapi.json.",
+      "GET /healthz, GET /readyz, GET /metrics, GET /openapi.json; the web viewer at /.",
       "adit-server"};
   ServerOptions o;
   std::vector<std::string> maps;
@@ -108,6 +108,10 @@ ParsedOptions parse_options(int argc, const char* const* argv) {
   app.add_option("--token", o.token,
                  "Bearer token required on every route but /healthz (default: $ADIT_TOKEN; "
                  "empty: no authentication)");
+  app.add_option("--three-root", o.three_root,
+                 "Directory of three.js (build/three.module.js, examples/jsm/) that the web "
+                 "viewer at / loads; Debian's libjs-three installs it at the default")
+      ->capture_default_str();
   ParsedOptions out;
   try {
     app.parse(argc, argv);

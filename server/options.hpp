@@ -28,6 +28,7 @@ struct ServerOptions {
   std::chrono::milliseconds idle_timeout{std::chrono::seconds(30)};      ///< keep-alive wait
   int retry_after_s = 2;  ///< Retry-After of a 503, seconds
   std::string token;      ///< bearer token required on every route but /healthz; empty: none
+  std::filesystem::path three_root = "/usr/share/javascript/three";  ///< three.js for the viewer
 };
 
 /// The outcome of parsing a command line: options, or an exit code and text (--help,

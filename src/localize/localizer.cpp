@@ -226,6 +226,7 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
     vin.sigma = std::max(refined.front().icp.inlier_rmse, 0.01);
   }
   vin.points_per_cell = q.points_per_cell;
+  vin.verification_distance = cfg.verification.distance;
   vin.tolerance_m = options.tolerance_m;
   vin.tolerance_deg = options.tolerance_deg;
   const Verdict verdict = decide(vin, cfg.verdict);

@@ -58,6 +58,12 @@ Verdict decide(const VerdictInput& in, const VerdictConfig& config) {
         "best hypothesis supports only %.0f%% of the scan (needs %.0f%%): the scan does not "
         "overlap the map, or not enough to tell",
         100 * best, 100 * config.min_score);
+  } else if (in.hypotheses[0].inlier_rmse_m > config.max_rmse_ratio * in.verification_distance) {
+    v.reason = Reason::no_overlap;
+    v.detail = format(
+        "the best fit's residuals spread over the whole inlier band (RMSE %.3f m, a match "
+        "stays under %.3f m): the map has a drift that resembles the scan, not the scan's",
+        in.hypotheses[0].inlier_rmse_m, config.max_rmse_ratio * in.verification_distance);
   } else if (v.ambiguity_ratio >= config.ambiguity_ratio) {
     v.reason = Reason::ambiguous;
     v.detail = format(

@@ -54,6 +54,21 @@ TEST(Verdict, PoorSupportIsNoOverlap) {
   EXPECT_EQ(decide(VerdictInput{}).reason, Reason::no_overlap);
 }
 
+TEST(Verdict, ResidualsSpreadOverTheBandAreNoOverlap) {
+  VerdictInput in = input({0.6, 0.2}, well_constrained());
+  in.verification_distance = 0.10;
+  in.hypotheses[0].inlier_rmse_m = 0.052;  // near 0.10 / sqrt(3): a look-alike surface
+  const auto v = decide(in);
+  EXPECT_FALSE(v.localized);
+  EXPECT_EQ(v.reason, Reason::no_overlap);
+  EXPECT_NE(v.detail.find("0.052"), std::string::npos) << v.detail;
+  in.hypotheses[0].inlier_rmse_m = 0.030;  // at the sensor's noise: a match
+  EXPECT_TRUE(decide(in).localized);
+  in.verification_distance = 0.20;  // the same residuals in a wider band are tight
+  in.hypotheses[0].inlier_rmse_m = 0.052;
+  EXPECT_TRUE(decide(in).localized);
+}
+
 TEST(Verdict, UnconstrainedAxisBeyondToleranceIsDegenerate) {
   Matrix6d H = well_constrained();
   H(0, 0) = 1e-3;  // x barely constrained: sigma_x = 0.03 * sqrt(10 / 1e-3) = 3 m

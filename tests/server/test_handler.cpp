@@ -302,7 +302,13 @@ TEST(OpenApi, DocumentIsConsistent) {
                                      "/healthz",
                                      "/readyz",
                                      "/metrics",
-                                     "/openapi.json"};
+                                     "/openapi.json",
+                                     "/v1/maps/{map}/cloud",
+                                     "/v1/maps/{map}/provenance",
+                                     "/v1/decode",
+                                     "/",
+                                     "/ui/{file}",
+                                     "/vendor/three/{path}"};
   std::set<std::string> documented;
   for (const auto& [path, item] : doc["paths"].items()) documented.insert(path);
   EXPECT_EQ(documented, routes);

@@ -14,6 +14,12 @@ namespace adit::localize {
 struct VerdictConfig {
   /// Best score below this: nothing in the map fits (a scan from elsewhere).
   double min_score = 0.35;
+  /// The best's inlier RMSE / the verification distance above this: its residuals spread
+  /// over the whole inlier band (uniform residuals give 1/sqrt(3) = 0.58), as when a drift
+  /// that merely resembles the scan's is fitted; a true fit sits at the sensor's noise
+  /// (0.28-0.40 of a 0.10 m band in the benchmark, 0.47 with twice the noise; wrong answers
+  /// that passed min_score 0.50-0.52). Refused as no_overlap.
+  double max_rmse_ratio = 0.46;
   /// Second-best distinct score / best score at or above this: ambiguous.
   double ambiguity_ratio = 0.85;
   /// Points closer than this (m) are not independent evidence: the covariance is
@@ -34,6 +40,7 @@ struct VerdictInput {
   std::vector<Hypothesis> hypotheses;     ///< verified, best first, pairwise distinct
   registration::Information information;  ///< of the best hypothesis' final ICP
   double sigma = 0.05;                    ///< m, residual scale (the best's inlier RMSE)
+  double verification_distance = 0.10;    ///< m, inlier band the hypotheses were scored in
   double points_per_cell = 1.0;           ///< scan points per correlation cell (>= 1)
   double tolerance_m = 0.3;               ///< 1σ accepted along a weak direction
   double tolerance_deg = 1.0;
