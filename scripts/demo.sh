@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job on the bundled demo mine: install what is missing, build, pack the demo
-# map (once), start adit-server on it, localize a demo scan with the adit client, print
+# map (once per map and adit-map build), start adit-server on it, localize a demo scan with the adit client, print
 # the pose in grid coordinates and its error against the simulator's ground truth, then
 # stop the server. Also reads the bundled real scans with adit-map info.
 set -euo pipefail
@@ -14,7 +14,8 @@ map=$b/maps/demo.adm
 section=${ADIT_DEMO_SECTION:-vlp16_20m_03}
 crs=$(python3 -c "import json;print('EPSG:%d' % json.load(open('$demo/manifest.json'))['crs']['epsg'])")
 
-if [ ! -f "$map" ]; then
+# Packed once; again when the demo map or adit-map (the package format) is newer.
+if [ ! -f "$map" ] || [ "$demo/map/map_grid.las" -nt "$map" ] || [ "$b/map_tools/adit-map" -nt "$map" ]; then
   echo "== packing the demo map ($demo/map/map_grid.las, $crs) =="
   mkdir -p "$b/maps"
   "$b/map_tools/adit-map" pack "$demo/map/map_grid.las" --trajectory "$demo/map/trajectory_grid.tum" \
