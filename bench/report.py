@@ -391,9 +391,21 @@ def main():
             w(row_line(f"{r['scenario']} gravity ({note})", adit_rows(base, thr, tight)))
         w(row_line(f"{r['scenario']} {r['variant']}", adit_rows([r], thr, tight)))
     w("")
-    w("Not simulated: **a map that predates new excavation** — the simulator's ScenarioConfig "
-      "has no way to extend a drift after the mapping run (negatives are whole drifts outside "
-      "the map instead), so this case is not measured here.\n")
+    exc = [r for r in grav if r["scenario"].endswith("_excavated")]
+    if exc:
+        w("**A map that predates new excavation** (`adit-map simulate --excavation 10`): every "
+          "dead-end heading advanced 10 m after the mapping run; the map holds the old face and "
+          "nothing past it, and every in-map section is taken across an old face, so part of each "
+          "scan is rock the map never saw. Beside it, the same preset and seed with an up-to-date "
+          "map (other sections, placed anywhere in the mine):\n")
+        w(HEAD.replace("| row |", "| scenario |"))
+        for r in exc:
+            base = r["scenario"][: -len("_excavated")]
+            w(row_line(f"{base} (map up to date)", adit_rows([g for g in grav if g["scenario"] == base], thr, tight)))
+            w(row_line(f"{r['scenario']} (map predates 10 m of excavation)", adit_rows([r], thr, tight)))
+        w("")
+    else:
+        w("Not run: **a map that predates new excavation** (no `_excavated` scenario in this matrix).\n")
 
     # Ambiguity
     w("## Ambiguity: when it is reported, was it right to be?\n")

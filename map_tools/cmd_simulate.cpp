@@ -65,6 +65,10 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--resolution", cfg->mesh.resolution_m, "mine mesh resolution, m")
       ->capture_default_str();
   cmd->add_option("--gcps", cfg->gcp_count, "ground control points")->capture_default_str();
+  cmd->add_option("--excavation", cfg->excavation_m,
+                  "the map predates new excavation: every dead-end heading advanced this many "
+                  "m since the mapping run; map sections are taken across the old faces")
+      ->capture_default_str();
   cmd->add_option("--threads", cfg->threads, "worker threads")->capture_default_str();
   auto no_dust = std::make_shared<bool>(false);
   auto no_movers = std::make_shared<bool>(false);

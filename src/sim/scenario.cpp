@@ -13,6 +13,7 @@
 #include "adit/sim/presets.hpp"
 #include "adit/sim/random.hpp"
 #include "adit/sim/scan.hpp"
+#include "excavation.hpp"
 #include "route.hpp"
 #include "text_out.hpp"
 #include "voxel_accumulator.hpp"
@@ -137,6 +138,7 @@ void validate(const ScenarioConfig& c) {
   if (c.threads < 1 || c.threads > 64) bad("threads must be in [1, 64]");
   if (!(c.trajectory_rate_hz > 0 && c.trajectory_rate_hz <= 1000))
     bad("trajectory_rate_hz must be in (0, 1000]");
+  if (!(c.excavation_m >= 0 && c.excavation_m <= 200)) bad("excavation_m must be in [0, 200] m");
 }
 
 struct Plan {
@@ -148,8 +150,10 @@ struct Plan {
   bool in_map = true;
 };
 
-std::vector<Plan> plan_sections(const ScenarioConfig& c, const MineLayout& layout, Random& rng) {
-  std::vector<Zone> zones = layout.zones, negatives;
+std::vector<Plan> plan_sections(const ScenarioConfig& c, const MineLayout& layout,
+                                const std::vector<ExcavatedHeading>& headings, Random& rng) {
+  std::vector<Zone> zones = headings.empty() ? layout.zones : excavation_zones(layout, headings);
+  std::vector<Zone> negatives;
   for (std::size_t i = 0; i < layout.drifts.size(); ++i) {
     const Drift& d = layout.drifts[i];
     if (!d.in_map && d.type != SectionType::niche && d.length() > c.negative_length_m + 4)
@@ -228,6 +232,14 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const fs::path& 
                                   const ProgressFn& progress) {
   validate(config);
   const MineLayout layout = make_layout(config.preset, config.seed);
+  const std::vector<ExcavatedHeading> headings = plan_excavation(layout, config.excavation_m);
+  if (config.excavation_m > 0 && headings.empty())
+    throw std::invalid_argument("simulate: preset '" + config.preset +
+                                "' has no dead-end heading long enough to have advanced " +
+                                fixed(config.excavation_m, 1) + " m");
+  const auto excavated = [&](const Eigen::Vector3d& p_mine) {
+    return !headings.empty() && excavated_after_map(layout, headings, p_mine);
+  };
   MeshConfig mesh_config = config.mesh;
   if (config.preset == "large" && mesh_config.resolution_m < 0.3) mesh_config.resolution_m = 0.3;
   if (progress) progress("mine", 0, 1);
@@ -300,9 +312,15 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const fs::path& 
         if (!use) return;
         ++next_map;
         for (std::size_t j = 0; j < f.ref.size(); ++j)
-          map_acc.add(f.ref[j], f.raw.intensity[j], f.raw.classification[j], f.raw.time[j]);
+          if (!excavated(T_W_M * f.ref[j]))
+            map_acc.add(f.ref[j], f.raw.intensity[j], f.raw.classification[j], f.raw.time[j]);
       },
       progress, "mapping run");
+  if (!headings.empty()) {  // the old faces, as the mapping run saw them
+    Random face_rng(stream_seed(config.seed, "old_faces"));
+    for (const auto& p : old_face_points(layout, headings, 0.5 * config.map_voxel_m, face_rng))
+      map_acc.add(T_M_W * p, 0.4f, static_cast<std::uint8_t>(PointLabel::rock), 0.0);
+  }
   if (config.mapping_raw) {
     std::ofstream t = detail::open_text(out / "map" / "times.txt");
     for (double x : all_times) t << fixed(x, 6) << '\n';
@@ -325,7 +343,8 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const fs::path& 
   las12.las_minor_version = 2;
   io::write_cloud(out / "map" / "map_mapping.las", map_mapping, io::Format::las, las12);
   io::write_cloud(out / "map" / "map_grid.las", map_grid, io::Format::las, las12);
-  const std::vector<Pose> mposes = resample(mtraj, config.trajectory_rate_hz, T_M_W);
+  std::vector<Pose> mposes = resample(mtraj, config.trajectory_rate_hz, T_M_W);
+  std::erase_if(mposes, [&](const Pose& p) { return excavated(T_W_M * p.position); });
   detail::write_tum(out / "map" / "trajectory_mapping.tum", mposes);
   {
     std::vector<Pose> gposes = mposes;
@@ -363,6 +382,7 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const fs::path& 
     for (std::size_t k = 0; k < spots.size(); ++k) {
       const Drift& d = layout.drifts[spots[k].first];
       const PathPoint pp = point_at(d.centerline, spots[k].second);
+      if (excavated(pp.position)) continue;  // surveyed before that rock was dug
       const Eigen::Vector3d side =
           Eigen::Vector3d(-pp.tangent.y(), pp.tangent.x(), 0).normalized() * (k % 2 ? -1.0 : 1.0);
       const Eigen::Vector3d o = pp.position + Eigen::Vector3d(0, 0, 1.6);
@@ -386,7 +406,7 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const fs::path& 
   }
 
   // --- sections --------------------------------------------------------------------
-  const std::vector<Plan> plans = plan_sections(config, layout, rng);
+  const std::vector<Plan> plans = plan_sections(config, layout, headings, rng);
   json sections = json::array();
   for (std::size_t si = 0; si < plans.size(); ++si) {
     const Plan& plan = plans[si];
@@ -576,6 +596,23 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const fs::path& 
       {"frames_dir", config.mapping_raw ? json("map/frames") : json(nullptr)},
       {"times", config.mapping_raw ? json("map/times.txt") : json(nullptr)},
       {"imu", config.mapping_raw ? json("map/imu.csv") : json(nullptr)}};
+  if (!headings.empty()) {
+    json faces = json::array();
+    for (const auto& h : headings)
+      faces.push_back(
+          {{"drift", layout.drifts[h.drift].name},
+           {"old_face_m", h.cut_m},
+           {"advance_m", h.advance_m},
+           {"old_face_map", vec_json(M_to_G.apply(T_M_W * h.face) - map_origin)},
+           {"axis_map", vec_json(Eigen::AngleAxisd(M_to_G.yaw_rad, Eigen::Vector3d::UnitZ()) *
+                                 (T_M_W.linear() * h.axis))}});
+    manifest["map"]["predates_excavation"] = {
+        {"advance_m", config.excavation_m},
+        {"headings", faces},
+        {"note",
+         "the map holds each heading's old face and nothing past it; map sections are taken "
+         "across the old faces, so part of each scan is rock the map never saw"}};
+  }
   manifest["control_points"] = gcp_json;
   manifest["sensors"] = sensors_json;
   manifest["labels"] = {{"rock", static_cast<int>(PointLabel::rock)},

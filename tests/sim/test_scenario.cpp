@@ -190,6 +190,79 @@ TEST(Scenario, CommittedDemoIsConsistent) {
   check_scenario(root, 15.0);  // both levels, ~20 m apart
 }
 
+// A map that predates new excavation: the map stops at each heading's old face (which it
+// holds), the mapping trajectory never passes it, and every section reaches past it.
+TEST(Scenario, MapPredatingExcavationStopsAtTheOldFace) {
+  ScenarioConfig c = small_config();
+  c.preset = "regular_drift";
+  c.sensors = {"vlp16", "zeb_revo"};
+  c.lengths_m = {20};
+  c.negative_sections = 0;
+  c.raw_frames = "none";
+  c.excavation_m = 10;
+  const fs::path root = temp_dir("excavated");
+  generate_scenario(c, root);
+  std::ifstream in(root / "manifest.json");
+  const auto m = nlohmann::json::parse(in);
+  const auto& headings = m["map"]["predates_excavation"]["headings"];
+  ASSERT_GE(headings.size(), 1u);
+  const Eigen::Vector3d origin(m["map_origin"][0], m["map_origin"][1], m["map_origin"][2]);
+  PointCloud map = io::read_cloud(root / "map" / "map_grid.las").cloud;
+  set_origin(map, origin);
+  // (along the axis past the face, distance from the drift's axis line), map frame.
+  const auto place = [&](const nlohmann::json& h, const Eigen::Vector3d& p) {
+    const Eigen::Vector3d f(h["old_face_map"][0], h["old_face_map"][1], h["old_face_map"][2]);
+    const Eigen::Vector3d a(h["axis_map"][0], h["axis_map"][1], h["axis_map"][2]);
+    const Eigen::Vector3d r = p - f;
+    const double along = r.dot(a);
+    const Eigen::Vector3d side = r - along * a;
+    return std::pair{along, std::hypot(side.x(), side.y())};
+  };
+  for (const auto& h : headings) {
+    int beyond = 0, face = 0;
+    for (std::size_t i = 0; i < map.size(); ++i) {
+      const auto [along, lateral] = place(h, map.points[i].cast<double>());
+      if (lateral > 2.0) continue;
+      beyond += along > 0.6 && along < 12.0;
+      face += std::abs(along) < 0.4;
+    }
+    EXPECT_EQ(beyond, 0) << h["drift"];
+    EXPECT_GT(face, 20) << h["drift"];
+    std::ifstream t(root / "map" / "trajectory_grid.tum");
+    std::string line;
+    int passed = 0;
+    while (std::getline(t, line)) {
+      std::istringstream ss(line);
+      double time;
+      Eigen::Vector3d p;
+      ss >> time >> p.x() >> p.y() >> p.z();
+      const auto [along, lateral] = place(h, p - origin);
+      passed += along > 0.6 && lateral < 3.0;
+    }
+    EXPECT_EQ(passed, 0) << "the mapping run drove through rock not yet dug";
+  }
+  int sections = 0;
+  for (const auto& s : m["sections"]) {
+    if (!s["in_map"]) continue;
+    Eigen::Matrix4d T;
+    for (int i = 0; i < 16; ++i) T(i / 4, i % 4) = s["T_map_scan"][i];
+    const auto local = io::read_cloud(root / s["cloud"].get<std::string>()).cloud;
+    double reach = -1e9;
+    for (std::size_t i = 0; i < local.size(); ++i) {
+      const Eigen::Vector3d p = (T * local.absolute(i).homogeneous()).head<3>();
+      for (const auto& h : headings) {
+        const auto [along, lateral] = place(h, p);
+        if (lateral < 2.0) reach = std::max(reach, along);
+      }
+    }
+    EXPECT_GT(reach, 3.0) << s["id"] << " does not reach past the old face";
+    ++sections;
+  }
+  EXPECT_EQ(sections, 2);
+  c.excavation_m = 200;  // longer than any heading
+  EXPECT_THROW(generate_scenario(c, temp_dir("excavated_bad")), std::invalid_argument);
+}
+
 TEST(Scenario, BadConfigIsRefusedByName) {
   ScenarioConfig c = small_config();
   c.preset = "nowhere";

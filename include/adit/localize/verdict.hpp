@@ -16,10 +16,11 @@ struct VerdictConfig {
   double min_score = 0.35;
   /// The best's inlier RMSE / the verification distance above this: its residuals spread
   /// over the whole inlier band (uniform residuals give 1/sqrt(3) = 0.58), as when a drift
-  /// that merely resembles the scan's is fitted; a true fit sits at the sensor's noise
-  /// (0.28-0.40 of a 0.10 m band in the benchmark, 0.47 with twice the noise; wrong answers
-  /// that passed min_score 0.50-0.52). Refused as no_overlap.
-  double max_rmse_ratio = 0.46;
+  /// that merely resembles the scan's is fitted; a true fit sits at the sensor's noise.
+  /// Measured in a 0.10 m band: true fits 0.28-0.34 (0.40 on a real outdoor pair, 0.47 with
+  /// twice the simulated noise); wrong answers that passed min_score 0.50-0.52, slides along
+  /// a drift 0.46-0.48. Refused as no_overlap.
+  double max_rmse_ratio = 0.42;
   /// Second-best distinct score / best score at or above this: ambiguous.
   double ambiguity_ratio = 0.85;
   /// Points closer than this (m) are not independent evidence: the covariance is

@@ -43,6 +43,10 @@ struct ScenarioConfig {
   double gcp_sigma_m = 0.015;  ///< survey noise per grid axis
   bool dust = true;
   bool movers = true;  ///< people and a vehicle in the sections (not in the mapping run)
+  /// > 0: the map predates new excavation. Every dead-end heading advanced this many metres
+  /// after the mapping run: the map holds the old face and nothing past it, and every map
+  /// section is taken across an old face (negatives unchanged).
+  double excavation_m = 0;
   int threads = 2;
 };
 
