@@ -104,6 +104,15 @@ int run_inspect(const InspectOptions& o) {
   if (m.has_occupancy())
     std::cout << "  occupancy   OctoMap, " << m.occupancy_blob().size() << " bytes, "
               << fixed(m.occupancy_resolution(), 3) << " m leaves\n";
+  std::cout << "  fpfh index  "
+            << (m.feature_index_source() == map::IndexSource::restored ? "restored from the package"
+                : m.feature_index_source() == map::IndexSource::built
+                    ? "built at load (the package stores none)"
+                    : "none (no valid descriptor)");
+  if (h.contains("feature_index"))
+    std::cout << " (" << h["feature_index"]["search"].get<std::string>() << ", "
+              << h["feature_index"]["trees"] << " trees)";
+  std::cout << '\n';
   std::cout << "  zones       " << m.zones().size();
   for (const auto& z : m.zones()) std::cout << "  '" << z.name << "'";
   std::cout << "\n  build       " << h["build"].dump() << '\n'
@@ -118,7 +127,7 @@ int run_inspect(const InspectOptions& o) {
     std::cout << line;
   }
   std::cout << "  load time   " << fixed(load_s * 1e3, 1)
-            << " ms (checksums, octree, point and FPFH indices)\n";
+            << " ms (checksums, octree, point index, FPFH index)\n";
   if (o.verify) std::cout << "  verified    all " << checks.size() << " checksums match\n";
   return ok;
 }
