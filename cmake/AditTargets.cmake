@@ -15,6 +15,9 @@ function(adit_target_defaults target)
   if(ADIT_SANITIZE AND target IN_LIST ADIT_SANITIZED_TARGETS)
     target_compile_options(${target} PRIVATE -g -fsanitize=address,undefined
                                              -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+    # g++ 12 with -fsanitize=address warns falsely inside libstdc++'s <regex> (std::function
+    # "may be used uninitialized"); the release build keeps the warning.
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
     get_target_property(type ${target} TYPE)
     if(type STREQUAL "STATIC_LIBRARY")
       target_link_options(${target} INTERFACE -fsanitize=address,undefined)

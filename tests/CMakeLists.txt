@@ -6,8 +6,8 @@ file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOU
 foreach(dir IN LISTS test_dirs)
   if(IS_DIRECTORY "${dir}" AND EXISTS "${dir}/CMakeLists.txt")
     get_filename_component(name "${dir}" NAME)
-    # The sanitizer build runs only the tests of the code it instruments.
-    if(NOT ADIT_SANITIZE OR name STREQUAL "io")
+    # The sanitizer build runs only the tests of the code it instruments (I/O, server).
+    if(NOT ADIT_SANITIZE OR name STREQUAL "io" OR name STREQUAL "server")
       add_subdirectory("${dir}")
     endif()
   endif()
