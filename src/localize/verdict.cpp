@@ -70,6 +70,13 @@ Verdict decide(const VerdictInput& in, const VerdictConfig& config) {
         "two distinct poses fit almost equally well (second/best score %.2f, threshold %.2f): "
         "the drift looks alike there; send a longer scan or a prior",
         v.ambiguity_ratio, config.ambiguity_ratio);
+  } else if (!in.information.weak_directions.empty() &&
+             v.ambiguity_ratio >= config.ambiguity_ratio_weak) {
+    v.reason = Reason::ambiguous;
+    v.detail = format(
+        "the best fit is weak along the drift and a distinct pose scores %.2f of it (threshold "
+        "%.2f for weak fits): it may have slid; send a longer scan or a prior",
+        v.ambiguity_ratio, config.ambiguity_ratio_weak);
   } else if (weak_t || weak_r) {
     v.reason = Reason::degenerate;
     v.detail = weak_t ? format(

@@ -86,4 +86,11 @@ TEST(Verdict, WeakAxisWithinToleranceIsLocalizedAndSaysSo) {
   EXPECT_TRUE(v.localized);
   ASSERT_FALSE(v.degenerate_directions.empty());
   EXPECT_EQ(v.degenerate_directions.front(), "x");
+  // With a competitor at 0.7 of its score, a weak fit is not trusted (a well constrained
+  // one is).
+  const auto w = decide(input({0.8, 0.56}, H));
+  EXPECT_FALSE(w.localized);
+  EXPECT_EQ(w.reason, Reason::ambiguous);
+  EXPECT_NE(w.detail.find("weak"), std::string::npos) << w.detail;
+  EXPECT_TRUE(decide(input({0.8, 0.56}, well_constrained())).localized);
 }

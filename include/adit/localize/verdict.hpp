@@ -23,6 +23,11 @@ struct VerdictConfig {
   double max_rmse_ratio = 0.42;
   /// Second-best distinct score / best score at or above this: ambiguous.
   double ambiguity_ratio = 0.85;
+  /// The same when the best fit has a weak direction (registration::Information): a fit
+  /// that barely holds along the drift and has a competitor is a slide, not a match. Every
+  /// localized answer with a weak direction in two benchmark runs was wrong (ratios 0.69 and
+  /// 0.79); a weak fit without a competitor is still localized.
+  double ambiguity_ratio_weak = 0.5;
   /// Points closer than this (m) are not independent evidence: the covariance is
   /// inflated by (points per cell of this size), since neighbouring residuals correlate.
   double correlation_length = 1.0;
