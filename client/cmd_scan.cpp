@@ -11,31 +11,8 @@
 namespace adit::client {
 namespace {
 
-struct ScanArgs {
-  std::string frames, out, imu, format = "las";
-  double max_range = 60.0;
-  bool no_deskew = false;
-};
-
 int run_scan_command(const ScanArgs& a) {
-  slam::ScanConfig cfg;
-  cfg.cloud_format = a.format;
-  cfg.odometry.max_range = a.max_range;
-  cfg.odometry.deskew = !a.no_deskew;
-  const bool tty = ::isatty(2) != 0;
-  int last = -1;
-  const auto progress = [&](std::size_t done, std::size_t total) {
-    const int pct = static_cast<int>(100 * done / std::max<std::size_t>(total, 1));
-    if (tty) {
-      std::fprintf(stderr, "\rscan: frame %zu/%zu (%d%%)", done, total, pct);
-      if (done == total) std::fprintf(stderr, "\n");
-    } else if (pct / 10 != last / 10 || done == total) {
-      std::fprintf(stderr, "scan: frame %zu/%zu\n", done, total);
-    }
-    last = pct;
-  };
-  const slam::ScanResult r = slam::run_scan(a.frames, a.imu, cfg, progress);
-  slam::write_scan(a.out, r, cfg);
+  const slam::ScanResult r = scan_frames(a);
   std::cout << "frames            " << r.frames.size() << (r.imu ? " (with IMU)" : " (no IMU)")
             << "\n"
             << "distance          " << r.distance_m << " m\n"
@@ -53,6 +30,28 @@ int run_scan_command(const ScanArgs& a) {
 }
 
 }  // namespace
+
+slam::ScanResult scan_frames(const ScanArgs& a) {
+  slam::ScanConfig cfg;
+  cfg.cloud_format = a.format;
+  cfg.odometry.max_range = a.max_range;
+  cfg.odometry.deskew = !a.no_deskew;
+  const bool tty = ::isatty(2) != 0;
+  int last = -1;
+  const auto progress = [&](std::size_t done, std::size_t total) {
+    const int pct = static_cast<int>(100 * done / std::max<std::size_t>(total, 1));
+    if (tty) {
+      std::fprintf(stderr, "\rscan: frame %zu/%zu (%d%%)", done, total, pct);
+      if (done == total) std::fprintf(stderr, "\n");
+    } else if (pct / 10 != last / 10 || done == total) {
+      std::fprintf(stderr, "scan: frame %zu/%zu\n", done, total);
+    }
+    last = pct;
+  };
+  slam::ScanResult r = slam::run_scan(a.frames, a.imu, cfg, progress);
+  slam::write_scan(a.out, r, cfg);
+  return r;
+}
 
 void add_scan_command(CLI::App& app) {
   auto args = std::make_shared<ScanArgs>();

@@ -1,4 +1,5 @@
-// adit: localize a scan against a map on an adit-server, or list its maps.
+// adit: localize a scan (or raw frames, through the SLAM front end) against a map on an
+// adit-server, or list its maps, or build a scan from raw frames.
 // Exit codes: 0 localized, 3 not localized, 2 usage or input error (including the
 // server's 4xx), 1 server or network error.
 
@@ -6,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -65,6 +67,22 @@ int run_localize(const std::string& server, const LocalizeArgs& args, const std:
   return result.value("localized", false) ? kLocalized : kNotLocalized;
 }
 
+// A temporary folder for the front end's output, removed with it.
+struct TempDir {
+  std::filesystem::path path;
+  TempDir() {
+    std::string templ = (std::filesystem::temp_directory_path() / "adit-localize-XXXXXX").string();
+    if (!::mkdtemp(templ.data())) throw UsageError("cannot create a temporary folder in " + templ);
+    path = templ;
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path, ignored);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+};
+
 int run_maps(const std::string& server, const std::string& token, bool json_out, double timeout_s) {
   const Url url = parse_url(server);
   const Reply reply = request(url, "GET", "/v1/maps", "", auth_headers(token), {}, timeout_s);
@@ -97,9 +115,21 @@ int main(int argc, char** argv) {
   std::string scan, trajectory, out_file;
   loc->add_option("--server", server, "Server URL, http://HOST:PORT")->capture_default_str();
   loc->add_option("--map", args.map, "Map name on the server (see `adit maps`)")->required();
-  loc->add_option("scan", scan, "Scan file: LAS, PLY, PCD or XYZ")->required();
-  loc->add_option("--trajectory", trajectory,
-                  "TUM trajectory of the scan (t x y z qx qy qz qw), returned in the grid");
+  auto* scan_opt = loc->add_option("scan", scan, "Scan file: LAS, PLY, PCD or XYZ");
+  auto* traj_opt =
+      loc->add_option("--trajectory", trajectory,
+                      "TUM trajectory of the scan (t x y z qx qy qz qw), returned in the grid");
+  ScanArgs frames;
+  auto* frames_opt =
+      loc->add_option("--frames", frames.frames,
+                      "Instead of a scan: a folder of raw LiDAR frames (as `adit scan` takes); "
+                      "the SLAM front end builds the scan and its trajectory, then uploads them")
+          ->check(CLI::ExistingDirectory)
+          ->excludes(scan_opt)
+          ->excludes(traj_opt);
+  loc->add_option("--imu", frames.imu, "With --frames: IMU CSV t,gx,gy,gz,ax,ay,az")
+      ->check(CLI::ExistingFile)
+      ->needs(frames_opt);
   loc->add_flag("--gravity-aligned", args.gravity_aligned,
                 "The scan's z axis is up: search x, y, z and yaw only");
   loc->add_option("--prior", args.prior, "E,N,H,R: search within R metres of grid point E,N,H");
@@ -129,6 +159,25 @@ int main(int argc, char** argv) {
   }
   try {
     if (loc->parsed()) {
+      if (frames.frames.empty() && scan.empty())
+        throw UsageError("localize needs a scan file or --frames DIR (see adit localize --help)");
+      std::optional<TempDir> built;
+      if (!frames.frames.empty()) {  // the front end first, then upload what it built
+        built.emplace();
+        frames.out = built->path.string();
+        const auto r = [&] {
+          try {
+            return scan_frames(frames);
+          } catch (const std::exception& e) {
+            throw UsageError(std::string("--frames ") + frames.frames + ": " + e.what());
+          }
+        }();
+        std::cerr << "scan: " << r.frames.size() << " frames, " << r.distance_m << " m"
+                  << (r.imu ? ", with IMU" : "") << ", " << r.stretches.size()
+                  << " degenerate stretch(es)\n";
+        scan = (built->path / ("cloud." + frames.format)).string();
+        trajectory = (built->path / "trajectory.tum").string();
+      }
       args.scan = scan;
       if (!trajectory.empty()) args.trajectory = trajectory;
       return run_localize(server, args, token, json_out, out_file, timeout_s);
