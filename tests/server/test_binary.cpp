@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -88,7 +89,15 @@ TEST(ServerBinary, ServesEndpointsAndStopsOnSigterm) {
   EXPECT_EQ(served_doc, doc);
   const auto unknown = check("/v1/maps/demo", "/v1/maps/{map}", 404);
   EXPECT_NE(unknown.json()["detail"].get<std::string>().find("demo"), std::string::npos);
-  const auto metrics = check("/metrics", "/metrics", 200);
+  // A response is counted once its last byte is sent, which may be just after the client
+  // has read it: poll briefly for the 404.
+  auto metrics = check("/metrics", "/metrics", 200);
+  for (int i = 0; i < 50 && metrics.body.find("adit_http_requests_total{status=\"404\"} 1") ==
+                                std::string::npos;
+       ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    metrics = check("/metrics", "/metrics", 200);
+  }
   EXPECT_NE(metrics.body.find("adit_http_requests_total{status=\"404\"} 1"), std::string::npos)
       << metrics.body;
   EXPECT_NE(metrics.body.find("adit_maps_loaded 0"), std::string::npos);
