@@ -379,6 +379,7 @@ def main():
       "outliers5 = uniform points in the scan's bounding box making 5% of the cloud. Moving "
       "objects (a person and a vehicle) and dust clouds are in **every** simulated section.\n")
     w(HEAD.replace("| row |", "| scenario / variant |"))
+    shown = set()
     for r in res["runs"]:
         if r["variant"] == "gravity" or r.get("real"):
             continue
@@ -386,7 +387,9 @@ def main():
         base = [dict(g, sections=[s for s in g["sections"] if s["id"] in ids])
                 for g in grav if g["scenario"] == r["scenario"]]
         shared = sum(len(b["sections"]) for b in base)
-        if base and shared:
+        key = (r["scenario"], frozenset(ids))
+        if base and shared and key not in shown:  # the baseline once per scenario and sections
+            shown.add(key)
             note = "same sections" if shared == len(ids) else f"only {shared} of its {len(ids)} sections"
             w(row_line(f"{r['scenario']} gravity ({note})", adit_rows(base, thr, tight)))
         w(row_line(f"{r['scenario']} {r['variant']}", adit_rows([r], thr, tight)))
