@@ -58,8 +58,15 @@ TEST_F(LocalizerSim, SectionsLocalizeOrAreHonestlyRefused) {
       localize::LocalizeOptions o;
       o.gravity_aligned = gravity;
       if (gravity && !levelled) {
-        // A claimed-levelled scan that is not is refused, never forced into 4 DoF.
-        EXPECT_THROW(localizer_->localize(cloud, traj, o), localize::UnusableInput);
+        // A claimed-levelled scan that is not is never forced into 4 DoF: refused as unusable
+        // when every fit tilts, or not localized when no fit survives at all (which of the two
+        // depends on the hypotheses RANSAC draws over the package's randomized FPFH trees).
+        try {
+          const auto r = localizer_->localize(cloud, traj, o);
+          EXPECT_FALSE(r.localized) << "a tilted scan claimed levelled was localized";
+        } catch (const localize::UnusableInput& e) {
+          EXPECT_NE(std::string(e.what()).find("tilt"), std::string::npos) << e.what();
+        }
         continue;
       }
       const auto r = localizer_->localize(cloud, traj, o);
