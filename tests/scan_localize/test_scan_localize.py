@@ -9,43 +9,16 @@ simulator's own accumulated cloud. Both must come back `localized: true` within 
 """
 import argparse
 import json
-import math
 import os
-import re
 import subprocess
 import sys
 import time
 
-
-def start_server(binary, package, log_path):
-    log = open(log_path, "w")
-    proc = subprocess.Popen([binary, "--map", f"demo={package}", "--listen", "127.0.0.1:0"],
-                            stdout=log, stderr=subprocess.STDOUT)
-    deadline = time.time() + 120
-    while time.time() < deadline:
-        if proc.poll() is not None:
-            sys.exit(f"adit-server exited with {proc.returncode}: {open(log_path).read()}")
-        m = re.search(r"http://127\.0\.0\.1:\d+", open(log_path).read())
-        if m and "listening on" in open(log_path).read():
-            return proc, m.group(0)
-        time.sleep(0.1)
-    proc.kill()
-    sys.exit("adit-server did not report its port within 120 s")
-
-
-def errors(result, manifest, section):
-    """Translation (m, grid) and rotation (deg) error of a result against the truth."""
-    T = section["T_map_scan"]
-    origin = manifest["map_origin"]
-    truth = [origin[i] + T[4 * i + 3] for i in range(3)]
-    p = result["pose_crs"]
-    est = [p["easting"], p["northing"], p["height"]]
-    t_err = math.dist(est, truth)
-    M = result["pose_map"]["matrix"]
-    # trace(R_true^T R_est)
-    tr = sum(T[4 * r + c] * M[r][c] for r in range(3) for c in range(3))
-    r_err = math.degrees(math.acos(max(-1.0, min(1.0, (tr - 1) / 2))))
-    return t_err, r_err
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "common"))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "scripts"))
+from adit_server import start_server  # noqa: E402
+from demo_error import pose_error  # noqa: E402
 
 
 def main():
@@ -58,7 +31,7 @@ def main():
     section = next(s for s in manifest["sections"] if s["id"] == a.section)
     if not section.get("frames_dir") or not section.get("imu"):
         sys.exit(f"{a.section} has no raw frames or IMU in {a.scenario}")
-    proc, url = start_server(a.server, a.map, os.path.join(a.out, "adit-server.log"))
+    proc, url = start_server(a.server, [("demo", a.map)], os.path.join(a.out, "adit-server.log"))
     failures = []
     try:
         runs = {
@@ -81,7 +54,7 @@ def main():
                 failures.append(f"{name}: not localized ({result.get('reason')}: "
                                 f"{result.get('detail')})")
                 continue
-            t_err, r_err = errors(result, manifest, section)
+            t_err, r_err, _, _ = pose_error(result, manifest, a.section)
             print(f"{name}: localized, error {t_err:.3f} m / {r_err:.3f} deg "
                   f"({wall:.1f} s end to end){' ' + r.stderr.strip() if name == 'frames' else ''}")
             if r.returncode != 0:

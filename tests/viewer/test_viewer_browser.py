@@ -24,6 +24,9 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+from adit_server import start_server  # noqa: E402
+
 from selenium import webdriver
 from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.common.action_chains import ActionChains
@@ -47,36 +50,6 @@ class Checks:
         else:
             self.failed += 1
         return ok
-
-
-def start_server(binary, maps, log_path, token=None):
-    log = open(log_path, "w")
-    args = [binary, "--listen", "127.0.0.1:0"]
-    for name, path in maps:
-        args += ["--map", name + "=" + path]
-    env = dict(os.environ)
-    env.pop("ADIT_TOKEN", None)
-    if token:
-        env["ADIT_TOKEN"] = token
-    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=log, text=True, env=env)
-    deadline = time.time() + 120
-    url = None
-    while time.time() < deadline:
-        line = proc.stdout.readline()
-        if not line:
-            if proc.poll() is not None:
-                raise RuntimeError("adit-server exited with %s; see %s" % (proc.returncode, log_path))
-            continue
-        log.write(line)
-        log.flush()
-        m = re.search(r"listening on (http://127\.0\.0\.1:\d+)", line)
-        if m:
-            url = m.group(1)
-            break
-    if url is None:
-        proc.kill()
-        raise RuntimeError("adit-server printed no port within 120 s")
-    return proc, url
 
 
 def make_driver(profile_dir):
