@@ -142,6 +142,13 @@ def plots(res, thr, outdir):
         return []
     os.makedirs(outdir, exist_ok=True)
     made = []
+
+    def save(fig, name):
+        fig.tight_layout()
+        fig.savefig(os.path.join(outdir, name), dpi=110)
+        plt.close(fig)
+        return name
+
     grav = [r for r in res["runs"] if r["variant"] == "gravity" and not r.get("real")]
     # 1. CDF of translation error (best hypothesis / answer) per row.
     fig, ax = plt.subplots(figsize=(6.4, 4))
@@ -160,10 +167,7 @@ def plots(res, thr, outdir):
     ax.set_ylabel("share of in-map sections")
     ax.legend(fontsize=7)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(os.path.join(outdir, "error_cdf.png"), dpi=110)
-    plt.close(fig)
-    made.append("error_cdf.png")
+    made.append(save(fig, "error_cdf.png"))
     # 2. Latency per stage (median), Adit variants and Open3D rows.
     fig, ax = plt.subplots(figsize=(7.6, 4))
     bars = []
@@ -194,10 +198,7 @@ def plots(res, thr, outdir):
     ax.set_yticklabels([b[0] for b in bars], fontsize=7)
     ax.set_xlabel("median seconds per query, by stage")
     ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.0, 0.5))
-    fig.tight_layout()
-    fig.savefig(os.path.join(outdir, "latency_stages.png"), dpi=110)
-    plt.close(fig)
-    made.append("latency_stages.png")
+    made.append(save(fig, "latency_stages.png"))
     # 3. Outcome per preset (gravity runs), stacked.
     presets = sorted({r["scenario"] for r in grav})
     cats = ["correct", "false_accept", "ambiguous_best_right", "ambiguous_best_wrong",
@@ -219,10 +220,7 @@ def plots(res, thr, outdir):
     ax.set_xticklabels(presets, rotation=30, ha="right", fontsize=7)
     ax.set_ylabel("in-map sections")
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(os.path.join(outdir, "outcomes_by_scenario.png"), dpi=110)
-    plt.close(fig)
-    made.append("outcomes_by_scenario.png")
+    made.append(save(fig, "outcomes_by_scenario.png"))
     # 4. Error scatter: translation vs rotation, best hypotheses.
     fig, ax = plt.subplots(figsize=(6.4, 4))
     xs = [(max(s["t_err_m"], 1e-3), max(s["r_err_deg"], 1e-3), s.get("localized"))
@@ -241,10 +239,7 @@ def plots(res, thr, outdir):
     ax.set_xlabel("translation error (m)")
     ax.set_ylabel("rotation error (°)")
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(os.path.join(outdir, "error_scatter.png"), dpi=110)
-    plt.close(fig)
-    made.append("error_scatter.png")
+    made.append(save(fig, "error_scatter.png"))
     return made
 
 
