@@ -34,7 +34,7 @@ struct Case {
 };
 
 nlohmann::json run(const Case& c, int repeat) {
-  std::vector<double> ds, nm, fp, ix, mt, rs, ic, tot;
+  std::vector<double> ds, nm, fp, ix, mt, rs, sc, ic, tot;
   nlohmann::json last;
   for (int r = 0; r < repeat; ++r) {
     const PreparedCloud t = prepare_cloud(c.target, c.target_views, true, c.config);
@@ -46,6 +46,7 @@ nlohmann::json run(const Case& c, int repeat) {
     ix.push_back(s.times.feature_index + t.times.feature_index);
     mt.push_back(g.times.matching);
     rs.push_back(g.times.ransac);
+    sc.push_back(g.times.screening);
     ic.push_back(g.times.icp);
     tot.push_back(s.times.total + t.times.total + g.times.total);
     double dt = -1, dr = -1;
@@ -71,10 +72,10 @@ nlohmann::json run(const Case& c, int repeat) {
   nlohmann::json j = last;
   j["name"] = c.name;
   j["repeat"] = repeat;
-  j["median_seconds"] = {{"downsample", median(ds)}, {"normals", median(nm)},
-                         {"fpfh", median(fp)},       {"feature_index", median(ix)},
-                         {"matching", median(mt)},   {"ransac", median(rs)},
-                         {"icp", median(ic)},        {"total", median(tot)}};
+  j["median_seconds"] = {
+      {"downsample", median(ds)},    {"normals", median(nm)},  {"fpfh", median(fp)},
+      {"feature_index", median(ix)}, {"matching", median(mt)}, {"ransac", median(rs)},
+      {"screening", median(sc)},     {"icp", median(ic)},      {"total", median(tot)}};
   return j;
 }
 

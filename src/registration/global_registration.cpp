@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "parallel.hpp"
+
 namespace adit::registration {
 namespace {
 
@@ -114,28 +116,51 @@ GlobalRegistrationResult register_prepared(const PreparedCloud& source, const Pr
   t0 = Clock::now();
   RansacConfig rc = config.ransac;
   rc.num_threads = std::max(rc.num_threads, config.num_threads);
-  rc.num_hypotheses = std::max(rc.num_hypotheses, config.refine_hypotheses);
   const RansacResult rr = ransac(source.feature_points, *target.feature_point_index, corr, rc);
   out.ransac = rr.stats;
   out.times.ransac = seconds_since(t0);
 
+  // Screening: a short ICP on the feature-scale points from every hypothesis (one per
+  // thread), then the distinct results ranked by support at the feature scale.
+  t0 = Clock::now();
+  std::vector<RegistrationCandidate> screened(rr.hypotheses.size());
+  detail::parallel_chunks(static_cast<int>(screened.size()), config.num_threads, [&](int i) {
+    RegistrationCandidate& c = screened[static_cast<std::size_t>(i)];
+    c.coarse = rr.hypotheses[static_cast<std::size_t>(i)];
+    IcpConfig sc = config.icp;
+    sc.num_threads = 1;
+    sc.max_iterations = config.screen_iterations;
+    sc.max_correspondence_distance = config.screen_distance;
+    Eigen::Isometry3d T = align_icp(source.feature_points, *target.feature_point_index,
+                                    target.feature_normals, c.coarse.T_target_source, sc)
+                              .T_target_source;
+    sc.max_correspondence_distance = config.screen_fine_distance;
+    c.screened =
+        align_icp(source.feature_points, *target.feature_point_index, target.feature_normals, T, sc)
+            .T_target_source;
+    c.screen_support =
+        tight_fitness(source.feature_points, *target.feature_point_index, target.feature_normals,
+                      c.screened, config.screen_fine_distance, config.screen_plane_distance);
+  });
+  std::stable_sort(screened.begin(), screened.end(), [](const auto& a, const auto& b) {
+    return a.screen_support > b.screen_support;
+  });
+  std::vector<RegistrationCandidate> chosen;
+  for (auto& c : screened) {
+    if (static_cast<int>(chosen.size()) >= config.refine_hypotheses) break;
+    const bool dup = std::any_of(chosen.begin(), chosen.end(), [&](const auto& u) {
+      return !distinct(u.screened, c.screened, rc);
+    });
+    if (!dup) chosen.push_back(std::move(c));
+  }
+  out.times.screening = seconds_since(t0);
+
   t0 = Clock::now();
   IcpConfig ic = config.icp;
   ic.num_threads = std::max(ic.num_threads, config.num_threads);
-  const int n = std::min<int>(config.refine_hypotheses, static_cast<int>(rr.hypotheses.size()));
-  for (int i = 0; i < n; ++i) {
-    RegistrationCandidate c;
-    c.coarse = rr.hypotheses[static_cast<std::size_t>(i)];
-    Eigen::Isometry3d start = c.coarse.T_target_source;
-    if (config.icp_coarse_distance > 0.0) {
-      IcpConfig wide = ic;
-      wide.max_correspondence_distance = config.icp_coarse_distance;
-      wide.max_iterations = config.icp_coarse_iterations;
-      start = align_icp(source.icp_points, *target.icp_point_index, target.icp_normals, start, wide)
-                  .T_target_source;
-    }
+  for (auto& c : chosen) {
     c.refined =
-        align_icp(source.icp_points, *target.icp_point_index, target.icp_normals, start, ic);
+        align_icp(source.icp_points, *target.icp_point_index, target.icp_normals, c.screened, ic);
     c.tight_fitness = tight_fitness(source.icp_points, *target.icp_point_index, target.icp_normals,
                                     c.refined.T_target_source, ic.max_correspondence_distance,
                                     config.score_plane_distance);
@@ -154,6 +179,15 @@ GlobalRegistrationResult register_prepared(const PreparedCloud& source, const Pr
     if (!dup) unique.push_back(std::move(c));
   }
   out.candidates = std::move(unique);
+  if (!out.candidates.empty() && config.polish_kernel_scale > 0.0) {
+    IcpConfig pc = ic;
+    pc.kernel = RobustKernel::cauchy;
+    pc.kernel_scale = config.polish_kernel_scale;
+    pc.max_iterations = config.polish_iterations;
+    RegistrationCandidate& best = out.candidates.front();
+    best.refined = align_icp(source.icp_points, *target.icp_point_index, target.icp_normals,
+                             best.refined.T_target_source, pc);
+  }
   if (out.candidates.size() > 1 && out.candidates[0].tight_fitness > 0)
     out.ambiguity_ratio = out.candidates[1].tight_fitness / out.candidates[0].tight_fitness;
   out.times.icp = seconds_since(t0);

@@ -75,6 +75,7 @@ Accum evaluate(const Points& source, const PointIndex& target, const Normals& no
       const Eigen::Vector3d p = rp + t;
       const Neighbor nb = target.nearest(p.cast<float>(), max_d);
       if (!nb.found()) continue;
+      if (have_normals && !normals[static_cast<std::size_t>(nb.index)].allFinite()) continue;
       const Eigen::Vector3d q = target.points()[static_cast<std::size_t>(nb.index)].cast<double>();
       const Eigen::Vector3d d = p - q;
       acc.sq += d.squaredNorm();

@@ -64,11 +64,9 @@ TEST(GlobalRegistration, SyntheticDriftRandomTransforms) {
   const double rate = static_cast<double>(ok) / trials;
   std::printf("synthetic drift global registration: %d/%d = %.1f%% within 5 cm / 0.5 deg\n", ok,
               trials, 100 * rate);
-  // Issue 3 asks for >= 95%. Measured 13/40 (32.5%): the failures are slides of 8-35 m along
-  // this constant-curvature, constant-grade drift, which RANSAC's 0.5 m validation ranks
-  // above the truth so the true pose never reaches ICP. Until the hypothesis generator is
-  // fixed (issue 3 stays open), this guards the measured rate against regression.
-  EXPECT_GE(rate, 0.30);
+  // Issue 3: >= 95%. The failures this guards against are slides of 8-35 m along this
+  // constant-curvature, constant-grade drift (see GlobalRegistrationConfig::ransac).
+  EXPECT_GE(rate, 0.95);
 }
 
 TEST(GlobalRegistration, ConvenienceMatchesPreparedAndTimesStages) {
@@ -84,15 +82,15 @@ TEST(GlobalRegistration, ConvenienceMatchesPreparedAndTimesStages) {
   const auto [dt, dr] = pose_error(r.best().refined.T_target_source, T_true);
   std::printf(
       "interior-oriented: %.3f m %.3f deg; times: downsample %.3f normals %.3f fpfh %.3f "
-      "index %.3f matching %.3f ransac %.3f icp %.3f total %.3f s\n",
+      "index %.3f matching %.3f ransac %.3f screening %.3f icp %.3f total %.3f s\n",
       dt, dr, r.times.downsample, r.times.normals, r.times.fpfh, r.times.feature_index,
-      r.times.matching, r.times.ransac, r.times.icp, r.times.total);
+      r.times.matching, r.times.ransac, r.times.screening, r.times.icp, r.times.total);
   EXPECT_LT(dt, 0.05);
   EXPECT_LT(dr, 0.5);
   for (double x : {r.times.downsample, r.times.normals, r.times.fpfh, r.times.matching,
-                   r.times.ransac, r.times.icp})
+                   r.times.ransac, r.times.screening, r.times.icp})
     EXPECT_GT(x, 0.0);
-  EXPECT_GE(r.times.total, r.times.ransac + r.times.icp);
+  EXPECT_GE(r.times.total, r.times.ransac + r.times.screening + r.times.icp);
   for (std::size_t i = 1; i < r.candidates.size(); ++i)
     EXPECT_GE(r.candidates[i - 1].tight_fitness, r.candidates[i].tight_fitness);
 }

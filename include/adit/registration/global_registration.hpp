@@ -32,7 +32,20 @@ struct GlobalRegistrationConfig {
   FpfhConfig fpfh;                      ///< default 2.5 m radius
   FeatureIndexConfig feature_index;
   MatchConfig match;
-  RansacConfig ransac;
+  /// In a drift of constant curvature and grade, slides along the drift are
+  /// near-symmetries: they collect as many correspondence inliers as the truth and, having
+  /// more overlap, a higher fitness at 0.5 m. So the stopping rule gets a floor, samples with
+  /// a quarter of the best inlier count are still validated, and many hypotheses are kept.
+  /// Measured on the synthetic drift (test_global_registration): with the RANSAC defaults
+  /// (N from the best inlier ratio, ratio 0.5) the true pose was among the hypotheses in 20
+  /// of 40 trials; with these, in 39 of 40, ranked 6th to 28th by fitness.
+  RansacConfig ransac = [] {
+    RansacConfig c;
+    c.min_iterations = 100'000;
+    c.candidate_ratio = 0.25;
+    c.num_hypotheses = 32;
+    return c;
+  }();
   DownsampleConfig icp_downsample = [] {
     DownsampleConfig c;
     c.voxel_size = 0.2f;
@@ -45,19 +58,29 @@ struct GlobalRegistrationConfig {
     return c;
   }();
   InteriorConfig interior;  ///< normal orientation when a cloud has no viewpoints
+  /// Screening: every RANSAC hypothesis is aligned by a short ICP on the feature-scale points
+  /// (cheap: a few thousand points), at `screen_distance` then `screen_fine_distance` (m);
+  /// hypotheses that converge together count once, and the rest are ranked by
+  /// `screen_plane_distance` (m) support before the fine stage. Slides converge into a few
+  /// basins, so the truth reaches the fine stage even when RANSAC ranked it 28th.
+  double screen_distance = 1.5;
+  double screen_fine_distance = 0.6;
+  int screen_iterations = 15;
+  double screen_plane_distance = 0.1;
+  /// Distinct screened poses refined by ICP on the ICP-scale points (best first).
+  int refine_hypotheses = 8;
   IcpConfig icp = [] {
     IcpConfig c;
     c.max_iterations = 50;
     return c;
   }();
-  /// RANSAC hypotheses refined by ICP (best first). In a drift of constant curvature and
-  /// grade, slides along the drift are near-symmetries that score as well as the truth at
-  /// RANSAC's 0.5 m validation distance, so several are refined and ranked tightly.
-  int refine_hypotheses = 8;
-  /// A first, wider ICP pass (m, 0 = none) before `icp`, so that RANSAC hypotheses up to
-  /// about a metre off still reach the fine basin.
-  double icp_coarse_distance = 1.5;
-  int icp_coarse_iterations = 15;
+  /// The best candidate is polished by a robust ICP (Cauchy kernel of this width, m; 0 =
+  /// none) of up to `polish_iterations`: with partial overlap, the unweighted ICP's 0.5 m
+  /// correspondences at the overlap's edges bias the pose by a few centimetres along the
+  /// drift (measured 2-6 cm on the synthetic drift with 2 cm noise; 1 cm after the polish).
+  /// Ranking is done before it: the robust kernel also forgives a slide its misfits.
+  double polish_kernel_scale = 0.05;
+  int polish_iterations = 100;
   /// Final ranking: share of the source's ICP points whose nearest target point (within the
   /// ICP distance) lies within this point-to-plane distance (m; ~2.5 sigma of the noise).
   /// NOTES.md: near the noise level the geometry separates the truth from look-alikes.
@@ -68,7 +91,7 @@ struct GlobalRegistrationConfig {
 /// Seconds spent in each stage.
 struct StageTimes {
   double downsample = 0, normals = 0, fpfh = 0, feature_index = 0;  // per cloud preparation
-  double matching = 0, ransac = 0, icp = 0;                         // per registration
+  double matching = 0, ransac = 0, screening = 0, icp = 0;          // per registration
   double total = 0;
 };
 
@@ -93,9 +116,11 @@ PreparedCloud prepare_cloud(const Points& points, const Viewpoints& viewpoints,
                             bool build_feature_index, const GlobalRegistrationConfig& config);
 
 struct RegistrationCandidate {
-  Hypothesis coarse;           ///< RANSAC's hypothesis (scores at the feature scale)
-  IcpResult refined;           ///< ICP from it, on the ICP-scale points
-  double tight_fitness = 0.0;  ///< share of source points within score_plane_distance
+  Hypothesis coarse;  ///< RANSAC's hypothesis (scores at the feature scale)
+  Eigen::Isometry3d screened = Eigen::Isometry3d::Identity();  ///< after the screening ICP
+  double screen_support = 0.0;  ///< share of feature points within screen_plane_distance
+  IcpResult refined;            ///< ICP from it, on the ICP-scale points (the best: polished)
+  double tight_fitness = 0.0;   ///< share of source points within score_plane_distance
 };
 
 struct GlobalRegistrationResult {

@@ -38,7 +38,8 @@ struct IcpResult {
 };
 
 /// Refines T_target_source from `T_init`. `target_normals` is either empty or one unit normal
-/// per target point; point_to_plane needs them. Throws std::invalid_argument on bad input
+/// per target point; point_to_plane needs them. A target point whose normal is NaN (none
+/// could be estimated) is no correspondence. Throws std::invalid_argument on bad input
 /// (empty source, non-finite points, normals of the wrong size, bad config).
 IcpResult align_icp(const Points& source, const PointIndex& target, const Normals& target_normals,
                     const Eigen::Isometry3d& T_init, const IcpConfig& config = {});
