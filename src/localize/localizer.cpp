@@ -8,6 +8,7 @@
 #include "adit/localize/grid_pose.hpp"
 #include "adit/localize/localizer_config.hpp"
 #include "adit/map/package.hpp"
+#include "adit/registration/parallel.hpp"
 #include "map_region.hpp"
 #include "scan_preparation.hpp"
 
@@ -143,6 +144,7 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
   rc.model = options.gravity_aligned ? registration::RansacModel::gravity_4dof
                                      : registration::RansacModel::rigid_6dof;
   rc.seed = options.seed;
+  if (options.gravity_aligned) rc.min_iterations = cfg.gravity_min_iterations;
   rc.num_hypotheses = std::max(rc.num_hypotheses, options.max_hypotheses);
   const auto coarse = registration::ransac(q.coarse, map.point_index(), matches, rc);
   stage("ransac");
@@ -163,21 +165,34 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
   };
   registration::IcpConfig ic = cfg.icp;
   ic.max_correspondence_distance = cfg.icp_coarse_distance;
+  ic.max_iterations = cfg.icp_coarse_iterations;
+  // One hypothesis per thread (each ICP single-threaded), merged in RANSAC's order.
+  std::vector<Refined> coarse_icp(coarse.hypotheses.size());
+  registration::detail::parallel_chunks(
+      static_cast<int>(coarse_icp.size()), std::max(1, ic.num_threads), [&](int i) {
+        registration::IcpConfig one = ic;
+        one.num_threads = 1;
+        coarse_icp[static_cast<std::size_t>(i)].icp = registration::align_icp(
+            q.coarse, map.point_index(), impl_->normals,
+            coarse.hypotheses[static_cast<std::size_t>(i)].T_target_source, one);
+      });
   std::vector<Refined> candidates;
-  for (const auto& h : coarse.hypotheses) {
-    Refined x;
-    x.icp =
-        registration::align_icp(q.coarse, map.point_index(), impl_->normals, h.T_target_source, ic);
+  for (auto& x : coarse_icp) {
     if (is_duplicate(candidates, x.icp.T_target_source)) continue;
-    x.h.score = verify(q.coarse, q.coarse_normals, x, cfg.coarse_verification).score;
     candidates.push_back(std::move(x));
   }
+  registration::detail::parallel_chunks(
+      static_cast<int>(candidates.size()), std::max(1, ic.num_threads), [&](int i) {
+        Refined& x = candidates[static_cast<std::size_t>(i)];
+        x.h.score = verify(q.coarse, q.coarse_normals, x, cfg.coarse_verification).score;
+      });
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const Refined& a, const Refined& b) { return a.h.score > b.h.score; });
   stage("icp_coarse");
   if (out_of_time()) return finish(Reason::timeout, "timed out after coarse ICP");
 
   ic.max_correspondence_distance = cfg.icp_fine_distance;
+  ic.max_iterations = cfg.icp.max_iterations;
   std::vector<Refined> refined;
   const double coarse_best = candidates.empty() ? 0.0 : candidates.front().h.score;
   for (auto& c : candidates) {

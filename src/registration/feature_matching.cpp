@@ -9,7 +9,7 @@
 
 #include <flann/flann.hpp>
 
-#include "parallel.hpp"
+#include "adit/registration/parallel.hpp"
 
 namespace adit::registration {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "parallel.hpp"
+#include "adit/registration/parallel.hpp"
 
 namespace adit::registration {
 namespace {

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "parallel.hpp"
+#include "adit/registration/parallel.hpp"
 
 namespace adit::registration {
 namespace {

@@ -43,7 +43,13 @@ struct LocalizerConfig {
   registration::RansacConfig ransac = [] {
     registration::RansacConfig c;
     c.max_iterations = 200'000;
-    c.num_hypotheses = 12;
+    // As in the engine's global registration (GlobalRegistrationConfig::ransac): look-alike
+    // poses collect as many correspondence inliers as the truth, so N from the best inlier
+    // ratio stops too early and a half-of-best gate drops the truth; every hypothesis kept
+    // goes through coarse ICP, where look-alikes merge.
+    c.min_iterations = 50'000;
+    c.candidate_ratio = 0.25;
+    c.num_hypotheses = 32;
     c.distinct_translation = 2.0;
     c.distinct_rotation_deg = 20.0;
     c.num_threads = 2;
@@ -51,6 +57,10 @@ struct LocalizerConfig {
   }();
   /// ICP in stages of shrinking correspondence distance (m).
   double icp_coarse_distance = 1.0;
+  int icp_coarse_iterations = 15;  ///< coarse ICP runs on every hypothesis: kept short
+  /// Floor on RANSAC samples with gravity_aligned (2-point samples need far fewer than the
+  /// 6-DoF floor in `ransac.min_iterations`).
+  int gravity_min_iterations = 20'000;
   double icp_fine_distance = 0.3;
   registration::IcpConfig icp = [] {
     registration::IcpConfig c;
