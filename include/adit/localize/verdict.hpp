@@ -30,7 +30,14 @@ struct VerdictConfig {
   double ambiguity_ratio_weak = 0.5;
   /// Points closer than this (m) are not independent evidence: the covariance is
   /// inflated by (points per cell of this size), since neighbouring residuals correlate.
-  double correlation_length = 1.0;
+  /// Calibrated on the seed-1 gravity runs of six presets (41 sections whose best pose is
+  /// the truth): at 1.0 m the true error was 0.02-0.88 of the largest translation 1-sigma
+  /// (median 0.24) and 0.02-0.76 of the rotation one (median 0.14), so the reported
+  /// covariance overstated the error about fourfold and refused four correct iPad fits as
+  /// degenerate (1-sigma 1.1-1.2 deg, true errors 0.02-0.50 deg). 0.5 m (about the fine
+  /// normals' radius, over which residuals do correlate) halves sigma: the median error is
+  /// then 0.5 (translation) and 0.3 (rotation) of 1-sigma, the worst 1.8 and 1.5.
+  double correlation_length = 0.5;
 };
 
 struct Verdict {
