@@ -17,5 +17,6 @@ void add_georef_command(CLI::App& app);
 void add_pack_command(CLI::App& app);
 void add_inspect_command(CLI::App& app);
 void add_align_command(CLI::App& app);
+void add_build_command(CLI::App& app);
 
 }  // namespace adit::map_tools

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   adit::map_tools::add_pack_command(app);
   adit::map_tools::add_inspect_command(app);
   adit::map_tools::add_align_command(app);
+  adit::map_tools::add_build_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {
