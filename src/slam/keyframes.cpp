@@ -21,12 +21,6 @@ double lateral_extent(const std::vector<Eigen::Vector3d>& points) {
   return hi - lo;
 }
 
-std::size_t KeyframeBuilder::Hash::operator()(const Eigen::Vector3i& k) const {
-  return (static_cast<std::size_t>(k.x()) * 73856093u) ^
-         (static_cast<std::size_t>(k.y()) * 19349669u) ^
-         (static_cast<std::size_t>(k.z()) * 83492791u);
-}
-
 KeyframeBuilder::KeyframeBuilder(const KeyframeConfig& config) : config_(config) {
   if (!(config.distance_m > 0) || !(config.rotation_rad > 0) || !(config.time_s > 0) ||
       !(config.voxel_m > 0.001) || !(config.min_distance_m > 0) ||

@@ -8,23 +8,16 @@
 #include "adit/registration/icp.hpp"
 #include "adit/registration/normals.hpp"
 #include "adit/registration/point_index.hpp"
+#include "adit/slam/voxel_hash.hpp"
 
 namespace adit::slam {
 namespace {
-
-struct CellHash {
-  std::size_t operator()(const Eigen::Vector3i& k) const {
-    return (static_cast<std::size_t>(k.x()) * 73856093u) ^
-           (static_cast<std::size_t>(k.y()) * 19349669u) ^
-           (static_cast<std::size_t>(k.z()) * 83492791u);
-  }
-};
 
 // Keyframes around `center` merged into its frame, one point per voxel.
 registration::Points submap(const std::vector<Keyframe>& kfs,
                             const std::vector<Eigen::Isometry3d>& T, std::size_t center,
                             const LoopClosureConfig& c) {
-  std::unordered_set<Eigen::Vector3i, CellHash> cells;
+  std::unordered_set<Eigen::Vector3i, VoxelHash> cells;
   registration::Points out;
   const std::size_t lo = center >= c.submap_keyframes ? center - c.submap_keyframes : 0;
   const std::size_t hi = std::min(kfs.size() - 1, center + c.submap_keyframes);

@@ -5,17 +5,10 @@
 #include <unordered_map>
 
 #include "adit/registration/downsample.hpp"
+#include "adit/slam/voxel_hash.hpp"
 
 namespace adit::slam {
 namespace {
-
-struct CellHash {
-  std::size_t operator()(const Eigen::Vector3i& k) const {
-    return (static_cast<std::size_t>(k.x()) * 73856093u) ^
-           (static_cast<std::size_t>(k.y()) * 19349669u) ^
-           (static_cast<std::size_t>(k.z()) * 83492791u);
-  }
-};
 
 struct Cell {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -34,7 +27,7 @@ AssembledMap assemble_map(const std::vector<Keyframe>& kfs, const std::vector<Ei
     throw std::invalid_argument("map assembly: one pose per keyframe needed");
   if (!(c.voxel_m > 0.001) || c.min_keyframes < 1 || !(c.isolated_radius_m > 0))
     throw std::invalid_argument("map assembly: voxel (> 1 mm), min keyframes, radius must be > 0");
-  std::unordered_map<Eigen::Vector3i, Cell, CellHash> cells;
+  std::unordered_map<Eigen::Vector3i, Cell, VoxelHash> cells;
   for (std::size_t k = 0; k < kfs.size(); ++k)
     for (const auto& p : kfs[k].points) {
       const Eigen::Vector3d q = T[k] * p;

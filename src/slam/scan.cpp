@@ -10,19 +10,12 @@
 #include "adit/io/tum.hpp"
 #include "adit/io/write.hpp"
 #include "adit/slam/frames.hpp"
+#include "adit/slam/voxel_hash.hpp"
 
 namespace adit::slam {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct CellHash {
-  std::size_t operator()(const Eigen::Vector3i& k) const {
-    return (static_cast<std::size_t>(k.x()) * 73856093u) ^
-           (static_cast<std::size_t>(k.y()) * 19349669u) ^
-           (static_cast<std::size_t>(k.z()) * 83492791u);
-  }
-};
 
 }  // namespace
 
@@ -37,7 +30,7 @@ ScanResult run_scan(const fs::path& frames_dir, const fs::path& imu_csv, const S
   result.imu = !imu.empty();
   result.time_source = list.time_source;
   Odometry odo(config.odometry, std::move(imu));
-  std::unordered_map<Eigen::Vector3i, std::size_t, CellHash> cells;
+  std::unordered_map<Eigen::Vector3i, std::size_t, VoxelHash> cells;
   const double r2 = config.cloud_max_range * config.cloud_max_range;
   double seconds = 0;
   for (std::size_t i = 0; i < list.files.size(); ++i) {

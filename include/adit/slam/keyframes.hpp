@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "adit/registration/information.hpp"
+#include "adit/slam/voxel_hash.hpp"
 
 namespace adit::slam {
 
@@ -59,12 +60,9 @@ class KeyframeBuilder {
   double spacing() const { return spacing_; }
 
  private:
-  struct Hash {
-    std::size_t operator()(const Eigen::Vector3i& k) const;
-  };
   KeyframeConfig config_;
   std::vector<Keyframe> keyframes_;
-  std::unordered_map<Eigen::Vector3i, char, Hash> cells_;
+  std::unordered_map<Eigen::Vector3i, char, VoxelHash> cells_;
   std::size_t frames_ = 0;
   double path_ = 0;
   double spacing_ = 0;
