@@ -37,8 +37,9 @@ struct GlobalRegistrationConfig {
   /// more overlap, a higher fitness at 0.5 m. So the stopping rule gets a floor, samples with
   /// a quarter of the best inlier count are still validated, and many hypotheses are kept.
   /// Measured on the synthetic drift (test_global_registration): with the RANSAC defaults
-  /// (N from the best inlier ratio, ratio 0.5) the true pose was among the hypotheses in 20
-  /// of 40 trials; with these, in 39 of 40, ranked 6th to 28th by fitness.
+  /// (N from the best inlier ratio: ~2,000 samples) 12-13 of 40 trials succeeded; with the
+  /// 100k floor but the half-of-best gate the true pose was missing from the hypotheses in
+  /// 7 of the first 22 trials; with both, in 1 of 40, ranked 6th to 28th by fitness.
   RansacConfig ransac = [] {
     RansacConfig c;
     c.min_iterations = 100'000;
