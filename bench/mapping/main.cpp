@@ -12,74 +12,23 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "adit/sim/imu.hpp"
-#include "adit/sim/layout.hpp"
-#include "adit/sim/mine_mesh.hpp"
-#include "adit/sim/raycaster.hpp"
-#include "adit/sim/scan.hpp"
-#include "adit/sim/sensor.hpp"
-#include "adit/sim/trajectory.hpp"
 #include "adit/slam/mapping.hpp"
 #include "adit/slam/metrics.hpp"
-
-namespace {
+#include "slam_fixtures.hpp"
 
 using namespace adit;
-constexpr double kDeg = M_PI / 180.0;
 using Clock = std::chrono::steady_clock;
 
-void append_range(std::vector<Eigen::Vector3d>& path, const std::vector<Eigen::Vector3d>& line,
-                  double from, double to) {
-  double s = 0;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    if (i > 0) s += (line[i] - line[i - 1]).norm();
-    if (s >= from && s <= to) path.push_back(line[i]);
-  }
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
-  sim::MineLayout m;
-  sim::Drift a;
-  a.name = "a";
-  a.centerline = {{0, 0, 0}, {1, 0, 0}};
-  sim::append_straight(a.centerline, 139);
-  a.infra.pipes = a.infra.cables = true;
-  m.drifts.push_back(a);
-  sim::Drift b = sim::make_branch(m, 0, 10, 90 * kDeg, 50, "b");
-  sim::append_arc(b.centerline, 15, -90 * kDeg);
-  sim::append_straight(b.centerline, 70);
-  sim::append_arc(b.centerline, 15, -90 * kDeg);
-  sim::append_straight(b.centerline, 50);
-  b.cap_end = false;
-  b.parent = 0;
-  b.infra.vent_duct = true;
-  m.drifts.push_back(b);
-  std::vector<Eigen::Vector3d> path;
-  append_range(path, m.drifts[0].centerline, 3, 9.5);
-  append_range(path, m.drifts[1].centerline, 0.5, 1e9);
-  std::vector<Eigen::Vector3d> back(m.drifts[0].centerline.rbegin(), m.drifts[0].centerline.rend());
-  append_range(path, back, 140 - 109.5, 137);  // from x = 109.5 west to x = 3
-  const std::uint64_t seed = 5;
+  // Drift A 140 m, B's legs 50 m, 15 m bends, 70 m side (tests/slam/slam_fixtures.hpp).
+  const slam::testing::LoopRoute route = slam::testing::loop_route(140, 50, 15, 70);
   const auto t_sim = Clock::now();
-  sim::MeshConfig mc;
-  mc.resolution_m = 0.25;
-  const sim::Mine mine = sim::build_mine(m, mc, seed);
-  const sim::RayCaster caster(mine.mesh);
-  const sim::Trajectory traj = sim::make_trajectory({path}, sim::vehicle_motion(), 0.0, seed);
-  const sim::SensorSpec& spec = sim::sensor("vlp16");
-  const std::vector<double> times = sim::frame_times(spec, traj);
-  sim::World world{&mine.mesh, &caster, {}, {}};
-  std::vector<PointCloud> frames;
-  for (std::size_t i = 0; i < times.size(); ++i)
-    frames.push_back(sim::simulate_frame(world, spec, traj, times[i],
-                                         sim::FrameEffects{true, false, false}, seed * 1000 + i));
-  std::vector<slam::ImuSample> imu;
-  for (const auto& s : sim::simulate_imu(traj, sim::ImuConfig{}, true, seed).samples)
-    imu.push_back({s.t, s.gyro, s.accel});
-  Trajectory truth;
-  for (const auto& s : traj.samples()) truth.poses.push_back({s.t, s.isometry()});
+  const auto run = slam::testing::simulate_run(route.layout, route.path, 5, true, 0.25);
+  const sim::Trajectory& traj = run->trajectory;
+  const std::vector<double>& times = run->times;
+  const std::vector<PointCloud>& frames = run->frames;
+  const std::vector<slam::ImuSample>& imu = run->imu;
+  const Trajectory& truth = run->truth;
   const double sim_s = std::chrono::duration<double>(Clock::now() - t_sim).count();
   nlohmann::ordered_json out;
   out["route_m"] = traj.length();

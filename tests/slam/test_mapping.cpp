@@ -3,92 +3,26 @@
 #include <cmath>
 #include <memory>
 
-#include "adit/sim/imu.hpp"
 #include "adit/sim/layout.hpp"
-#include "adit/sim/mine_mesh.hpp"
-#include "adit/sim/raycaster.hpp"
-#include "adit/sim/scan.hpp"
-#include "adit/sim/sensor.hpp"
-#include "adit/sim/trajectory.hpp"
 #include "adit/slam/mapping.hpp"
 #include "adit/slam/metrics.hpp"
+#include "slam_fixtures.hpp"
 
 namespace adit::slam {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-// A vehicle VLP-16 run along `path` through the mine of `layout`: raw frames, IMU, truth.
-struct SimulatedRun {
-  std::vector<double> times;
-  std::vector<PointCloud> frames;
-  std::vector<ImuSample> imu;
-  Trajectory truth;
-};
-
-std::unique_ptr<SimulatedRun> simulate(sim::MineLayout layout,
-                                       const std::vector<Eigen::Vector3d>& path,
-                                       std::uint64_t seed) {
-  auto run = std::make_unique<SimulatedRun>();
-  sim::MeshConfig mc;
-  mc.resolution_m = 0.25;
-  const sim::Mine mine = sim::build_mine(layout, mc, seed);
-  const sim::RayCaster caster(mine.mesh);
-  const sim::Trajectory traj = sim::make_trajectory({path}, sim::vehicle_motion(), 0.0, seed);
-  const sim::SensorSpec& spec = sim::sensor("vlp16");
-  run->times = sim::frame_times(spec, traj);
-  sim::World world{&mine.mesh, &caster, {}, {}};
-  for (std::size_t i = 0; i < run->times.size(); ++i)
-    run->frames.push_back(sim::simulate_frame(
-        world, spec, traj, run->times[i], sim::FrameEffects{true, false, false}, seed * 1000 + i));
-  for (const auto& m : sim::simulate_imu(traj, sim::ImuConfig{}, true, seed).samples)
-    run->imu.push_back({m.t, m.gyro, m.accel});
-  for (const auto& s : traj.samples()) run->truth.poses.push_back({s.t, s.isometry()});
-  return run;
-}
-
-void append_range(std::vector<Eigen::Vector3d>& path, const std::vector<Eigen::Vector3d>& line,
-                  double from, double to) {
-  double s = 0;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    if (i > 0) s += (line[i] - line[i - 1]).norm();
-    if (s >= from && s <= to) path.push_back(line[i]);
-  }
-}
-
-// A loop: drift A runs east 60 m; drift B leaves it at 10 m to the north and comes back
-// around (straights of `side` m, two 8 m radius bends) into A at 46 m. The vehicle drives
-// A to B, around, and back west along A past where it started.
-const SimulatedRun& loop_run() {
+// The loop (drift A 60 m, B's legs 20 m, 8 m bends, 20 m side), about 130 m of route.
+const testing::SimRun& loop_run() {
   static const auto run = [] {
-    sim::MineLayout m;
-    sim::Drift a;
-    a.name = "a";
-    a.centerline = {{0, 0, 0}, {1, 0, 0}};
-    sim::append_straight(a.centerline, 59);
-    a.infra.pipes = a.infra.cables = true;
-    m.drifts.push_back(a);
-    sim::Drift b = sim::make_branch(m, 0, 10, 90 * kDeg, 20, "b");
-    sim::append_arc(b.centerline, 8, -90 * kDeg);
-    sim::append_straight(b.centerline, 20);
-    sim::append_arc(b.centerline, 8, -90 * kDeg);
-    sim::append_straight(b.centerline, 20);
-    b.cap_end = false;
-    b.parent = 0;
-    b.infra.vent_duct = true;
-    m.drifts.push_back(b);
-    std::vector<Eigen::Vector3d> path;
-    append_range(path, m.drifts[0].centerline, 3, 9.5);
-    append_range(path, m.drifts[1].centerline, 0.5, 1e9);
-    std::vector<Eigen::Vector3d> back(m.drifts[0].centerline.rbegin(),
-                                      m.drifts[0].centerline.rend());
-    append_range(path, back, 14.5, 57);  // from x = 45.5 west to x = 3
-    return simulate(m, path, 5);
+    const testing::LoopRoute r = testing::loop_route(60, 20, 8, 20);
+    return testing::simulate_run(r.layout, r.path, 5, true, 0.25);
   }();
   return *run;
 }
 
-MappingResult map_run(const SimulatedRun& run, const MappingConfig& config, bool imu) {
+MappingResult map_run(const testing::SimRun& run, const MappingConfig& config, bool imu) {
   Mapper mapper(config, imu ? run.imu : std::vector<ImuSample>{});
   for (std::size_t i = 0; i < run.frames.size(); ++i) mapper.add_frame(run.frames[i], run.times[i]);
   return mapper.finish();
@@ -100,7 +34,7 @@ struct Outcome {
   std::size_t accepted = 0;
 };
 
-Outcome map_and_score(const SimulatedRun& run, const MappingConfig& config, bool imu,
+Outcome map_and_score(const testing::SimRun& run, const MappingConfig& config, bool imu,
                       const char* name) {
   Outcome o{map_run(run, config, imu), {}, {}, 0};
   o.before = trajectory_errors(o.r.odometry_trajectory, run.truth, {});
@@ -120,7 +54,7 @@ Outcome map_and_score(const SimulatedRun& run, const MappingConfig& config, bool
 }
 
 TEST(Mapping, LoopClosureOnASimulatedLoop) {
-  const SimulatedRun& run = loop_run();
+  const testing::SimRun& run = loop_run();
   const Outcome o = map_and_score(run, {}, true, "lidar-inertial");
   EXPECT_GT(o.after.length_m, 120.0);
   EXPECT_GE(o.accepted, 2u);
@@ -135,7 +69,7 @@ TEST(Mapping, LoopClosureOnASimulatedLoop) {
 // Without deskewing the odometry drifts by metres around the loop; the loop closures must
 // find the loop from that estimate and take most of the drift out.
 TEST(Mapping, LoopClosureRemovesLargeDrift) {
-  const SimulatedRun& run = loop_run();
+  const testing::SimRun& run = loop_run();
   MappingConfig config;
   config.odometry.deskew = false;
   const Outcome o = map_and_score(run, config, true, "no deskew");
@@ -149,7 +83,7 @@ TEST(Mapping, LoopClosureRemovesLargeDrift) {
 }
 
 // Level 1, a straight 7 deg ramp down ~4.9 m, level 2.
-const SimulatedRun& two_level_run() {
+const testing::SimRun& two_level_run() {
   static const auto run = [] {
     sim::MineLayout m;
     sim::Drift a;
@@ -161,14 +95,14 @@ const SimulatedRun& two_level_run() {
     a.infra.pipes = a.infra.cables = true;
     m.drifts.push_back(a);
     std::vector<Eigen::Vector3d> path;
-    append_range(path, m.drifts[0].centerline, 3, 80);
-    return simulate(m, path, 6);
+    testing::append_range(path, m.drifts[0].centerline, 3, 80);
+    return testing::simulate_run(m, path, 6, true, 0.25);
   }();
   return *run;
 }
 
 TEST(Mapping, TwoLevelsAreNotPulledOntoOnePlane) {
-  const SimulatedRun& run = two_level_run();
+  const testing::SimRun& run = two_level_run();
   MappingConfig config;
   config.floor_constraints = true;  // the floors must not pull the levels together
   const Outcome o = map_and_score(run, config, true, "two levels");
