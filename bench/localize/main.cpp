@@ -15,7 +15,6 @@
 // levels each scan by its true roll and pitch first (as an IMU would; see level_scan).
 #include <sys/resource.h>
 #include <unistd.h>
-#include <Eigen/Eigenvalues>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -36,6 +35,7 @@
 #include "adit/io/tum.hpp"
 #include "adit/localize/localizer.hpp"
 #include "adit/localize/localizer_config.hpp"
+#include "adit/localize/verdict.hpp"
 #include "adit/map/package.hpp"
 
 namespace fs = std::filesystem;
@@ -231,16 +231,9 @@ json run_section(const adit::localize::Localizer& loc, const json& sec, const js
     r["degenerate_directions"] = res.quality.degenerate_directions;
     // Largest 1-sigma of the reported covariance, translation (m) and rotation (deg).
     const Eigen::Matrix<double, 6, 6>& C = res.quality.covariance;
-    r["sigma_t_m"] = std::sqrt(
-        std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C.topLeftCorner<3, 3>())
-                          .eigenvalues()
-                          .maxCoeff()));
+    r["sigma_t_m"] = adit::localize::largest_sigma(C.topLeftCorner<3, 3>());
     r["sigma_r_deg"] =
-        std::sqrt(std::max(
-            0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C.bottomRightCorner<3, 3>())
-                     .eigenvalues()
-                     .maxCoeff())) *
-        180.0 / std::numbers::pi;
+        adit::localize::largest_sigma(C.bottomRightCorner<3, 3>()) * 180.0 / std::numbers::pi;
     json hyps = json::array();
     int first_correct = -1;
     for (std::size_t i = 0; i < res.hypotheses.size(); ++i) {

@@ -13,13 +13,6 @@ std::string format(const char* fmt, double a, double b = 0) {
   return buf;
 }
 
-// Largest 1σ of a 3×3 covariance block and its direction.
-double largest_sigma(const Eigen::Matrix3d& block, Eigen::Vector3d& direction) {
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(block);
-  direction = es.eigenvectors().col(2);
-  return std::sqrt(std::max(0.0, es.eigenvalues()(2)));
-}
-
 std::string direction_name(const Eigen::Vector3d& d, const char* kind) {
   char buf[96];
   const Eigen::Vector3d u = d.x() < 0 || (d.x() == 0 && d.y() < 0) ? Eigen::Vector3d(-d) : d;
@@ -28,6 +21,12 @@ std::string direction_name(const Eigen::Vector3d& d, const char* kind) {
 }
 
 }  // namespace
+
+double largest_sigma(const Eigen::Matrix3d& block, Eigen::Vector3d* direction) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(block);
+  if (direction) *direction = es.eigenvectors().col(2);
+  return std::sqrt(std::max(0.0, es.eigenvalues()(2)));
+}
 
 Verdict decide(const VerdictInput& in, const VerdictConfig& config) {
   Verdict v;
@@ -43,9 +42,9 @@ Verdict decide(const VerdictInput& in, const VerdictConfig& config) {
   const double inflation = std::max(1.0, in.points_per_cell);
   v.covariance = in.information.covariance(in.sigma) * inflation;
   Eigen::Vector3d t_dir, r_dir;
-  const double sigma_t = largest_sigma(v.covariance.topLeftCorner<3, 3>(), t_dir);
+  const double sigma_t = largest_sigma(v.covariance.topLeftCorner<3, 3>(), &t_dir);
   const double sigma_r_deg =
-      largest_sigma(v.covariance.bottomRightCorner<3, 3>(), r_dir) * 180.0 / M_PI;
+      largest_sigma(v.covariance.bottomRightCorner<3, 3>(), &r_dir) * 180.0 / M_PI;
   for (const int i : in.information.weak_directions)
     v.degenerate_directions.emplace_back(pose_axis_name(in.information.dominant_axis(i)));
   const bool weak_t = sigma_t > in.tolerance_m, weak_r = sigma_r_deg > in.tolerance_deg;

@@ -61,4 +61,8 @@ struct VerdictInput {
 
 Verdict decide(const VerdictInput& input, const VerdictConfig& config = {});
 
+/// Largest 1σ of a 3×3 covariance block (the translation or rotation block of
+/// Verdict::covariance) and, when `direction` is given, its unit direction.
+double largest_sigma(const Eigen::Matrix3d& block, Eigen::Vector3d* direction = nullptr);
+
 }  // namespace adit::localize
