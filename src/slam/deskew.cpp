@@ -60,4 +60,18 @@ std::vector<Eigen::Vector3d> deskew(const std::vector<Eigen::Vector3d>& points,
   return out;
 }
 
+std::vector<Eigen::Vector3d> deskew(const std::vector<Eigen::Vector3d>& points,
+                                    const std::vector<double>& times, double t_ref,
+                                    const RotationTrack& track, const Eigen::Vector3d& linear) {
+  if (points.size() != times.size())
+    throw std::invalid_argument("deskew: " + std::to_string(points.size()) + " points but " +
+                                std::to_string(times.size()) + " times");
+  if (track.t.empty()) throw std::invalid_argument("deskew: empty rotation track");
+  const Eigen::Quaterniond ref_inv = track.at(t_ref).conjugate();
+  std::vector<Eigen::Vector3d> out(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    out[i] = (ref_inv * track.at(times[i])) * points[i] + (times[i] - t_ref) * linear;
+  return out;
+}
+
 }  // namespace adit::slam

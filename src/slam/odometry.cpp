@@ -35,6 +35,15 @@ std::vector<Eigen::Vector3d> voxelize(const std::vector<Eigen::Vector3d>& pts, d
   return out;
 }
 
+}  // namespace
+
+double Odometry::motion_metric(const Eigen::Isometry3d& D) const {
+  const double rot = Eigen::AngleAxisd(D.linear()).angle();
+  return D.translation().norm() + 2.0 * config_.threshold_range * std::sin(0.5 * rot);
+}
+
+namespace {
+
 void validate(const OdometryConfig& c) {
   if (!(c.min_range >= 0 && c.max_range > c.min_range))
     throw std::invalid_argument("Odometry: need 0 <= min_range < max_range");
@@ -42,9 +51,11 @@ void validate(const OdometryConfig& c) {
     throw std::invalid_argument("Odometry: voxel ratios must be positive");
   if (!(c.initial_threshold > 0 && c.min_threshold > 0 && c.min_threshold <= c.initial_threshold))
     throw std::invalid_argument("Odometry: need 0 < min_threshold <= initial_threshold");
-  if (!(c.measurement_inflation > 0 && c.weak_variance > 0 && c.threshold_range > 0))
+  if (!(c.measurement_inflation > 0 && c.weak_variance > 0 && c.threshold_range > 0 &&
+        c.min_motion >= 0))
     throw std::invalid_argument(
-        "Odometry: measurement_inflation, weak_variance, threshold_range must be > 0");
+        "Odometry: measurement_inflation, weak_variance, threshold_range must be > 0, min_motion "
+        ">= 0");
   if (!(c.angular_rate_gain > 0 && c.angular_rate_gain <= 1))
     throw std::invalid_argument("Odometry: angular_rate_gain must be in (0, 1]");
   if (!(c.gyro_bias_gain >= 0 && c.gyro_bias_gain < 1))
@@ -132,11 +143,15 @@ const OdometryFrame& Odometry::process(const PointCloud& frame, double t) {
   if (config_.deskew && !times.empty()) {
     const auto [lo, hi] = std::minmax_element(times.begin(), times.end());
     t_mid = 0.5 * (*lo + *hi);
-    if (has_imu())
-      tw.angular = integrate_imu(imu_, *lo, std::max(*hi, *lo + 1e-3), Eigen::Matrix3d::Identity(),
-                                 gyro_bias_)
-                       .mean_gyro;
-    pts = deskew(pts, times, t_mid, tw);
+    if (has_imu()) {
+      // The gyro's own track over the sweep: it follows vibration a constant twist cannot.
+      const RotationTrack track =
+          integrate_rotation(imu_, *lo, std::max(*hi, *lo + 1e-3), gyro_bias_);
+      tw.angular = log_so3(track.R.back().toRotationMatrix()) / (track.t.back() - track.t.front());
+      pts = deskew(pts, times, t_mid, track, tw.linear);
+    } else {
+      pts = deskew(pts, times, t_mid, tw);
+    }
     out.deskewed = true;
   }
   last_points_ = pts;
@@ -169,11 +184,11 @@ const OdometryFrame& Odometry::process(const PointCloud& frame, double t) {
       T.linear() = T_reg.linear();
       T.translation() = filter_->position();
     }
-    // Adaptive threshold: how far the prediction was from the result.
-    const Eigen::Isometry3d D = T_pred.inverse() * T;
-    const double rot = Eigen::AngleAxisd(D.linear()).angle();
-    const double dev = D.translation().norm() + 2.0 * config_.threshold_range * std::sin(0.5 * rot);
-    if (dev > 1e-3) {
+    // Adaptive threshold: how far the prediction was from the result, counted only for
+    // frames that moved (at rest every deviation is ~0 and the threshold would collapse to
+    // its floor just before the carrier sets off, so the first metres lag out of reach).
+    if (motion_metric(T_prev.inverse() * T) > config_.min_motion) {
+      const double dev = motion_metric(T_pred.inverse() * T);
       deviation_sq_sum_ += dev * dev;
       ++deviation_count_;
     }

@@ -42,18 +42,19 @@ inline void append_range(std::vector<Eigen::Vector3d>& path,
   }
 }
 
-/// A vehicle VLP-16 run along `path` through the mine of `layout` (mesh of
-/// `mesh_resolution` m): raw frames, a noisy IMU and the exact trajectory.
-inline std::unique_ptr<SimRun> simulate_run(const sim::MineLayout& layout,
-                                            const std::vector<Eigen::Vector3d>& path,
-                                            std::uint64_t seed, bool noise = true,
-                                            double mesh_resolution = 0.2) {
+/// A VLP-16 run along `path` through the mine of `layout` (mesh of `mesh_resolution` m),
+/// moving as `motion` (a vehicle by default): raw frames, a noisy IMU and the exact
+/// trajectory.
+inline std::unique_ptr<SimRun> simulate_run(
+    const sim::MineLayout& layout, const std::vector<Eigen::Vector3d>& path, std::uint64_t seed,
+    bool noise = true, double mesh_resolution = 0.2,
+    const sim::MotionConfig& motion = sim::vehicle_motion()) {
   auto run = std::make_unique<SimRun>();
   sim::MeshConfig mc;
   mc.resolution_m = mesh_resolution;
   run->mine = sim::build_mine(layout, mc, seed);
   run->caster = std::make_unique<sim::RayCaster>(run->mine.mesh);
-  run->trajectory = sim::make_trajectory({path}, sim::vehicle_motion(), 0.0, seed);
+  run->trajectory = sim::make_trajectory({path}, motion, 0.0, seed);
   for (const auto& s : run->trajectory.samples()) run->truth.poses.push_back({s.t, s.isometry()});
   const sim::SensorSpec& spec = sim::sensor("vlp16");
   run->times = sim::frame_times(spec, run->trajectory);
@@ -68,14 +69,15 @@ inline std::unique_ptr<SimRun> simulate_run(const sim::MineLayout& layout,
 }
 
 /// The preset's first drift only, from arc length `from` to `to` (m).
-inline std::unique_ptr<SimRun> simulate_run(const std::string& preset, double from, double to,
-                                            std::uint64_t seed = 3, bool noise = true) {
+inline std::unique_ptr<SimRun> simulate_run(
+    const std::string& preset, double from, double to, std::uint64_t seed = 3, bool noise = true,
+    const sim::MotionConfig& motion = sim::vehicle_motion()) {
   sim::MineLayout layout = sim::make_layout(preset, seed);
   layout.drifts.resize(1);
   std::erase_if(layout.zones, [](const sim::Zone& z) { return z.drift != 0; });
   std::vector<Eigen::Vector3d> path;
   append_range(path, layout.drifts[0].centerline, from, to);
-  return simulate_run(layout, path, seed, noise);
+  return simulate_run(layout, path, seed, noise, 0.2, motion);
 }
 
 /// A loop and the route around it. Drift A runs east `a_length` m from the origin; drift B

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "adit/slam/metrics.hpp"
 #include "adit/slam/odometry.hpp"
@@ -81,9 +83,26 @@ TEST(Odometry, FlagsStraightFeaturelessDriftAlongItsAxis) {
   const auto stretches = degenerate_stretches(o.frames);
   ASSERT_FALSE(stretches.empty());
   EXPECT_GT(stretches.back().length_m, 30.0);
-  // With the IMU the along-axis position holds (no sliding, no divergence). Measured: 3.2 m
-  // over this 72 m run (4.4%); issue 9 asks for 2%, not reached yet: the bound here is 5%.
-  EXPECT_LT(std::abs(o.final_error.x()), 0.05 * o.errors.length_m);
+  // With the IMU the along-axis position holds over the stretch: the estimate's advance
+  // from its first to its last frame against the truth's (the first pose is the identity
+  // in both, and the drift runs along x).
+  const auto& s = *std::max_element(stretches.begin(), stretches.end(),
+                                    [](const DegenerateStretch& a, const DegenerateStretch& b) {
+                                      return a.length_m < b.length_m;
+                                    });
+  const auto truth_x = [&](std::size_t k) {
+    return straight().trajectory.at(o.frames[k].t).position.x();
+  };
+  const auto est_x = [&](std::size_t k) { return o.frames[k].T_odom_sensor.translation().x(); };
+  const double advance = truth_x(s.last_frame) - truth_x(s.first_frame);
+  const double error = est_x(s.last_frame) - est_x(s.first_frame) - advance;
+  std::printf("straight drift with IMU: along-axis error %.2f m over a %.1f m stretch\n", error,
+              advance);
+  // Measured: 1.47 m over this 45 m stretch (3.3%). Issue 9
+  // asks for 2%; with 30 m returns the LiDAR's pitch drifts by ~0.2 deg over the stretch
+  // and gravity leaks along the axis through it, so the bound here is 5%.
+  EXPECT_GT(advance, 30.0);
+  EXPECT_LT(std::abs(error), 0.05 * advance);
   EXPECT_LT(o.final_error.tail<2>().norm(), 0.3);
 }
 
@@ -93,6 +112,30 @@ TEST(Odometry, StraightDriftWithoutImuDoesNotDiverge) {
   for (const auto& f : o.frames) ASSERT_TRUE(f.T_odom_sensor.matrix().allFinite());
   // Cross-axis stays tight; along the axis constant velocity can only hold what it had.
   EXPECT_LT(o.final_error.tail<2>().norm(), 0.3);
+}
+
+TEST(Odometry, TracksTheStartFromRest) {
+  // 3 s standing 3 m off the drift's end face, then off at 1 m/s^2 with only the face to fix
+  // the axis: deviations measured while standing still must not shrink the correspondence
+  // threshold to its floor, or the prediction lags out of its reach in the first metres and
+  // the odometry never leaves the start.
+  sim::MotionConfig motion = sim::vehicle_motion();
+  motion.pause_s = 3.0;
+  const auto run = testing::simulate_run("straight_featureless", 3, 30, 3, true, motion);
+  const Outcome o = run_odometry(*run, false, short_range());
+  const Eigen::Isometry3d g0 = run->trajectory.at(o.frames.front().t).isometry();
+  std::size_t standing = 0;
+  for (std::size_t i = 1; i < o.frames.size(); ++i) {
+    const OdometryFrame& f = o.frames[i];
+    const Eigen::Vector3d truth = (g0.inverse() * run->trajectory.at(f.t).isometry()).translation();
+    if (truth.norm() < 0.01) {
+      ++standing;
+      EXPECT_EQ(f.threshold, short_range().initial_threshold) << "t = " << f.t;
+    }
+    if (truth.x() > 15.0) break;  // the face leaves the 30 m returns after ~27 m
+    ASSERT_NEAR(f.T_odom_sensor.translation().x(), truth.x(), 0.3) << "t = " << f.t;
+  }
+  EXPECT_GT(standing, 20u);
 }
 
 TEST(Odometry, LocalMapStaysBounded) {

@@ -9,6 +9,8 @@
 #include <Eigen/Geometry>
 #include <vector>
 
+#include "adit/slam/imu.hpp"
+
 namespace adit::slam {
 
 struct Twist {
@@ -27,5 +29,14 @@ Twist twist_between(const Eigen::Isometry3d& T_a, const Eigen::Isometry3d& T_b, 
 std::vector<Eigen::Vector3d> deskew(const std::vector<Eigen::Vector3d>& points,
                                     const std::vector<double>& times, double t_ref,
                                     const Twist& twist);
+
+/// Deskews with the orientation the gyro tracked over the sweep (`track`, which must span
+/// the points' times and t_ref) and a constant linear velocity `linear` (m/s, sensor frame
+/// at t_ref): p_ref = R(t_ref)^-1 R(t_i) p_i + (t_i - t_ref) linear. Unlike a constant twist
+/// this follows vibration within the sweep. Throws std::invalid_argument when the sizes
+/// differ or the track is empty.
+std::vector<Eigen::Vector3d> deskew(const std::vector<Eigen::Vector3d>& points,
+                                    const std::vector<double>& times, double t_ref,
+                                    const RotationTrack& track, const Eigen::Vector3d& linear);
 
 }  // namespace adit::slam

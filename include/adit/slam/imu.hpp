@@ -29,4 +29,19 @@ struct ImuIncrement {
 ImuIncrement integrate_imu(const std::vector<ImuSample>& samples, double t0, double t1,
                            const Eigen::Matrix3d& R0, const Eigen::Vector3d& gyro_bias);
 
+/// The gyro-integrated orientation over a span, relative to the orientation at its start:
+/// R[k] at t[k] (every sample boundary in the span, and both ends). Within an interval the
+/// rate is constant, so at() interpolates exactly by slerp.
+struct RotationTrack {
+  std::vector<double> t;              ///< s, increasing
+  std::vector<Eigen::Quaterniond> R;  ///< start frame <- body at t[k]
+  /// Orientation at `time`, held at the ends outside the span.
+  Eigen::Quaterniond at(double time) const;
+};
+
+/// Same sample conventions as integrate_imu; an empty track when there are no samples or
+/// t1 <= t0.
+RotationTrack integrate_rotation(const std::vector<ImuSample>& samples, double t0, double t1,
+                                 const Eigen::Vector3d& gyro_bias);
+
 }  // namespace adit::slam

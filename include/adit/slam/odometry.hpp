@@ -33,6 +33,8 @@ struct OdometryConfig {
   double initial_threshold = 2.0;   ///< m, correspondence threshold before any statistics
   double min_threshold = 0.1;       ///< m
   double threshold_range = 10.0;    ///< m, lever arm that turns a rotation error into metres
+  /// m, a frame's motion (same metric) below which its deviation does not feed the threshold
+  double min_motion = 0.1;
   bool deskew = true;
   double measurement_inflation = 25.0;  ///< x the registration's own variance (correlated errors)
   double weak_variance = 100.0;         ///< m^2, position variance along held directions
@@ -78,6 +80,8 @@ class Odometry {
 
  private:
   double threshold() const;
+  /// Translation plus the chord a rotation sweeps at threshold_range, m.
+  double motion_metric(const Eigen::Isometry3d& D) const;
 
   OdometryConfig config_;
   std::vector<ImuSample> imu_;
