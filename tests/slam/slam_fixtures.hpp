@@ -42,42 +42,72 @@ inline void append_range(std::vector<Eigen::Vector3d>& path,
   }
 }
 
-/// A VLP-16 run along `path` through the mine of `layout` (mesh of `mesh_resolution` m),
-/// moving as `motion` (a vehicle by default): raw frames, a noisy IMU and the exact
-/// trajectory.
-inline std::unique_ptr<SimRun> simulate_run(
-    const sim::MineLayout& layout, const std::vector<Eigen::Vector3d>& path, std::uint64_t seed,
-    bool noise = true, double mesh_resolution = 0.2,
-    const sim::MotionConfig& motion = sim::vehicle_motion()) {
+/// How a simulated run is made.
+struct RunOptions {
+  bool noise = true;               ///< range noise and dropouts
+  double mesh_resolution_m = 0.2;  ///< of the mine's mesh
+  sim::MotionConfig motion = sim::vehicle_motion();
+  std::vector<sim::MovingObject> movers;  ///< people and vehicles seen by the frames
+};
+
+/// A VLP-16 run along `path` through the mine of `layout`: raw frames, a noisy IMU and the
+/// exact trajectory.
+inline std::unique_ptr<SimRun> simulate_run(const sim::MineLayout& layout,
+                                            const std::vector<Eigen::Vector3d>& path,
+                                            std::uint64_t seed, const RunOptions& o) {
   auto run = std::make_unique<SimRun>();
   sim::MeshConfig mc;
-  mc.resolution_m = mesh_resolution;
+  mc.resolution_m = o.mesh_resolution_m;
   run->mine = sim::build_mine(layout, mc, seed);
   run->caster = std::make_unique<sim::RayCaster>(run->mine.mesh);
-  run->trajectory = sim::make_trajectory({path}, motion, 0.0, seed);
+  run->trajectory = sim::make_trajectory({path}, o.motion, 0.0, seed);
   for (const auto& s : run->trajectory.samples()) run->truth.poses.push_back({s.t, s.isometry()});
   const sim::SensorSpec& spec = sim::sensor("vlp16");
   run->times = sim::frame_times(spec, run->trajectory);
-  sim::World world{&run->mine.mesh, run->caster.get(), {}, {}};
+  sim::World world{&run->mine.mesh, run->caster.get(), {}, o.movers};
   for (std::size_t i = 0; i < run->times.size(); ++i)
     run->frames.push_back(sim::simulate_frame(world, spec, run->trajectory, run->times[i],
-                                              sim::FrameEffects{noise, false, false},
+                                              sim::FrameEffects{o.noise, false, !o.movers.empty()},
                                               seed * 1000 + i));
   for (const auto& m : sim::simulate_imu(run->trajectory, sim::ImuConfig{}, true, seed).samples)
     run->imu.push_back({m.t, m.gyro, m.accel});
   return run;
 }
 
-/// The preset's first drift only, from arc length `from` to `to` (m).
-inline std::unique_ptr<SimRun> simulate_run(
-    const std::string& preset, double from, double to, std::uint64_t seed = 3, bool noise = true,
-    const sim::MotionConfig& motion = sim::vehicle_motion()) {
+/// The same with noise on or off and the mesh resolution (m).
+inline std::unique_ptr<SimRun> simulate_run(const sim::MineLayout& layout,
+                                            const std::vector<Eigen::Vector3d>& path,
+                                            std::uint64_t seed, bool noise = true,
+                                            double mesh_resolution = 0.2) {
+  RunOptions o;
+  o.noise = noise;
+  o.mesh_resolution_m = mesh_resolution;
+  return simulate_run(layout, path, seed, o);
+}
+
+/// The drift of `preset` that a one-drift run follows, without the others.
+inline sim::MineLayout first_drift(const std::string& preset, std::uint64_t seed) {
   sim::MineLayout layout = sim::make_layout(preset, seed);
   layout.drifts.resize(1);
   std::erase_if(layout.zones, [](const sim::Zone& z) { return z.drift != 0; });
+  return layout;
+}
+
+/// The preset's first drift only, from arc length `from` to `to` (m).
+inline std::unique_ptr<SimRun> simulate_run(const std::string& preset, double from, double to,
+                                            std::uint64_t seed, const RunOptions& o) {
+  const sim::MineLayout layout = first_drift(preset, seed);
   std::vector<Eigen::Vector3d> path;
   append_range(path, layout.drifts[0].centerline, from, to);
-  return simulate_run(layout, path, seed, noise, 0.2, motion);
+  return simulate_run(layout, path, seed, o);
+}
+
+/// The same with noise on or off.
+inline std::unique_ptr<SimRun> simulate_run(const std::string& preset, double from, double to,
+                                            std::uint64_t seed = 3, bool noise = true) {
+  RunOptions o;
+  o.noise = noise;
+  return simulate_run(preset, from, to, seed, o);
 }
 
 /// A loop and the route around it. Drift A runs east `a_length` m from the origin; drift B

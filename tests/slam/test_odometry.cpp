@@ -119,9 +119,9 @@ TEST(Odometry, TracksTheStartFromRest) {
   // the axis: deviations measured while standing still must not shrink the correspondence
   // threshold to its floor, or the prediction lags out of its reach in the first metres and
   // the odometry never leaves the start.
-  sim::MotionConfig motion = sim::vehicle_motion();
-  motion.pause_s = 3.0;
-  const auto run = testing::simulate_run("straight_featureless", 3, 30, 3, true, motion);
+  testing::RunOptions wait;
+  wait.motion.pause_s = 3.0;
+  const auto run = testing::simulate_run("straight_featureless", 3, 30, 3, wait);
   const Outcome o = run_odometry(*run, false, short_range());
   const Eigen::Isometry3d g0 = run->trajectory.at(o.frames.front().t).isometry();
   std::size_t standing = 0;
