@@ -27,6 +27,7 @@ struct BuildOptions {
   double voxel = 0.1;
   bool floor = false;
   bool no_loops = false;
+  bool places = false;
   bool no_gravity = false;
   bool quiet = false;
 };
@@ -52,6 +53,7 @@ int run_build_command(const BuildOptions& o) {
   config.mapping.assembly.voxel_m = o.voxel;
   config.mapping.floor_constraints = o.floor;
   if (o.no_loops) config.mapping.loop_rounds = 0;
+  config.mapping.place_recognition = o.places;
   config.mapping.gravity_priors = !o.no_gravity;
   const auto survey = read_survey(o.gcps);
   std::string last;
@@ -117,6 +119,9 @@ void add_build_command(CLI::App& app) {
   cmd->add_flag("--floor-planes", o->floor,
                 "floor-plane constraints between keyframes on one local plane (experimental)");
   cmd->add_flag("--no-loops", o->no_loops, "no loop closure");
+  cmd->add_flag("--place-recognition", o->places,
+                "also find loops by FPFH place recognition (loops the odometry drifted past "
+                "12 m; costs ~0.2 s a keyframe)");
   cmd->add_flag("--no-gravity", o->no_gravity, "no gravity (roll/pitch) priors from the IMU");
   cmd->add_flag("--quiet", o->quiet, "no progress output");
   cmd->callback([o] {

@@ -1,6 +1,7 @@
 // bench_mapping [OUT.json [RAD_PER_M M_PER_M]]: a ~320 m loop (drift A east, drift B leaving it
 // north and coming back around into it, VLP-16 on a vehicle at 5 m/s, raw frames and IMU), mapped
-// with adit::slam::Mapper with IMU (deskew on) and without deskewing (large drift). Prints and
+// with adit::slam::Mapper with IMU (deskew on) and without deskewing (large drift), each without
+// and with FPFH place recognition (MappingConfig::place_recognition). Prints and
 // writes ATE, final error and loop error before/after loop closure and wall time against
 // acquisition time. RAD_PER_M and M_PER_M override the odometry edges' sigma growth
 // (MappingConfig::odometry_yaw_sigma_rad_per_m, odometry_sigma_per_m; lidar-inertial only).
@@ -36,9 +37,10 @@ int main(int argc, char** argv) {
   out["acquisition_s"] = times.back() - times.front();
   out["simulation_s"] = sim_s;
   const bool sweep = argc > 3;
-  for (int variant = 0; variant < (sweep ? 1 : 2); ++variant) {
+  for (int variant = 0; variant < (sweep ? 1 : 4); ++variant) {
     slam::MappingConfig config;
-    config.odometry.deskew = variant == 0;
+    config.odometry.deskew = variant % 2 == 0;
+    config.place_recognition = variant >= 2;
     if (sweep) {
       config.odometry_yaw_sigma_rad_per_m = std::atof(argv[2]);
       config.odometry_sigma_per_m = std::atof(argv[3]);
@@ -52,12 +54,18 @@ int main(int argc, char** argv) {
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
     const auto before = slam::trajectory_errors(r.odometry_trajectory, truth, {});
     const auto after = slam::trajectory_errors(r.trajectory, truth, {});
-    std::size_t accepted = 0;
-    for (const auto& l : r.loops) accepted += l.accepted ? 1 : 0;
-    const char* name = variant == 0 ? "lidar_inertial" : "no_deskew";
+    std::size_t accepted = 0, places = 0;
+    for (const auto& l : r.loops) {
+      accepted += l.accepted ? 1 : 0;
+      places += l.accepted && l.candidate.source == slam::LoopSource::place_recognition ? 1 : 0;
+    }
+    const char* names[] = {"lidar_inertial", "no_deskew", "lidar_inertial_places",
+                           "no_deskew_places"};
+    const char* name = names[variant];
     out[name] = {{"keyframes", r.keyframes.size()},
                  {"loops_accepted", accepted},
                  {"loops_rejected", r.loops.size() - accepted},
+                 {"place_loops_accepted", places},
                  {"ate_before_m", before.ate_rmse_m},
                  {"ate_after_m", after.ate_rmse_m},
                  {"final_error_before_m", before.final_error_m},
@@ -70,10 +78,11 @@ int main(int argc, char** argv) {
                  {"backend_s", r.backend_seconds},
                  {"wall_over_acquisition", wall / (times.back() - times.front())}};
     std::printf(
-        "%s: %.0f m, %zu frames, %zu keyframes, loops %zu/%zu, ATE %.3f -> %.3f m, "
+        "%s: %.0f m, %zu frames, %zu keyframes, loops %zu/%zu (%zu by place recognition), ATE %.3f "
+        "-> %.3f m, "
         "final %.3f -> %.3f m, loop error %.3f -> %.3f m, wall %.1f s for %.1f s "
         "(%.0f%%)\n",
-        name, traj.length(), frames.size(), r.keyframes.size(), accepted, r.loops.size(),
+        name, traj.length(), frames.size(), r.keyframes.size(), accepted, r.loops.size(), places,
         before.ate_rmse_m, after.ate_rmse_m, before.final_error_m, after.final_error_m,
         r.loop_error_before_m, r.loop_error_after_m, wall, times.back() - times.front(),
         100 * wall / (times.back() - times.front()));

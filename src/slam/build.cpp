@@ -98,6 +98,7 @@ std::string build_report_json(const BuildResult& r) {
   for (const auto& l : m.loops) {
     ordered_json e = {{"from", l.candidate.from},
                       {"to", l.candidate.to},
+                      {"source", loop_source_name(l.candidate.source)},
                       {"path_gap_m", l.candidate.path_gap_m},
                       {"distance_m", l.candidate.distance_m},
                       {"fitness", l.fitness},
@@ -105,6 +106,10 @@ std::string build_report_json(const BuildResult& r) {
                       {"correction_m", l.correction_m},
                       {"min_eigenvalue", l.min_eigenvalue},
                       {"degenerate", l.degenerate}};
+    if (l.candidate.source == LoopSource::place_recognition) {
+      e["descriptor_distance"] = l.candidate.descriptor_distance;
+      e["ambiguity_ratio"] = l.ambiguity_ratio;
+    }
     if (l.accepted) {
       ++accepted;
       acc.push_back(e);

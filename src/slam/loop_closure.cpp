@@ -11,12 +11,23 @@
 #include "adit/slam/voxel_hash.hpp"
 
 namespace adit::slam {
-namespace {
+std::string loop_reason(const char* fmt, double a, double b) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, fmt, a, b);
+  return buf;
+}
 
-// Keyframes around `center` merged into its frame, one point per voxel.
+const char* loop_source_name(LoopSource source) {
+  return source == LoopSource::place_recognition ? "place_recognition" : "distance_rule";
+}
+
 registration::Points submap(const std::vector<Keyframe>& kfs,
                             const std::vector<Eigen::Isometry3d>& T, std::size_t center,
                             const LoopClosureConfig& c) {
+  if (center >= kfs.size() || kfs.size() != T.size())
+    throw std::invalid_argument("loop closure: submap of a keyframe that does not exist");
+  if (!(c.submap_voxel_m > 0))
+    throw std::invalid_argument("loop closure: submap voxel must be > 0");
   std::unordered_set<Eigen::Vector3i, VoxelHash> cells;
   registration::Points out;
   const std::size_t lo = center >= c.submap_keyframes ? center - c.submap_keyframes : 0;
@@ -32,14 +43,6 @@ registration::Points submap(const std::vector<Keyframe>& kfs,
   }
   return out;
 }
-
-std::string format(const char* fmt, double a, double b) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, fmt, a, b);
-  return buf;
-}
-
-}  // namespace
 
 std::vector<LoopCandidate> loop_candidates(const std::vector<Keyframe>& kfs,
                                            const std::vector<Eigen::Isometry3d>& T,
@@ -67,15 +70,12 @@ std::vector<LoopCandidate> loop_candidates(const std::vector<Keyframe>& kfs,
   return out;
 }
 
-LoopResult verify_loop(const std::vector<Keyframe>& kfs, const std::vector<Eigen::Isometry3d>& T,
-                       const LoopCandidate& cand, const LoopClosureConfig& c) {
-  if (cand.from >= kfs.size() || cand.to >= kfs.size() || kfs.size() != T.size())
-    throw std::invalid_argument("loop closure: candidate names a keyframe that does not exist");
+LoopResult refine_loop(const registration::Points& target, const registration::Points& source,
+                       const LoopCandidate& cand, const Eigen::Isometry3d& T_init,
+                       const LoopClosureConfig& c) {
   if (c.icp_distances_m.empty()) throw std::invalid_argument("loop closure: no ICP distances");
   LoopResult r;
   r.candidate = cand;
-  const registration::Points target = submap(kfs, T, cand.from, c);
-  const registration::Points source = submap(kfs, T, cand.to, c);
   if (target.size() < 100 || source.size() < 100) {
     r.reason = "too few points in the submaps";
     return r;
@@ -93,7 +93,6 @@ LoopResult verify_loop(const std::vector<Keyframe>& kfs, const std::vector<Eigen
     return r;
   }
   const registration::PointIndex index(tp);
-  const Eigen::Isometry3d T_init = T[cand.from].inverse() * T[cand.to];
   Eigen::Isometry3d T_cur = T_init;
   registration::IcpResult icp;
   for (double d : c.icp_distances_m) {
@@ -112,11 +111,9 @@ LoopResult verify_loop(const std::vector<Keyframe>& kfs, const std::vector<Eigen
   r.min_eigenvalue = icp.information.eigenvalues[0];
   r.degenerate = !icp.information.weak_directions.empty();
   if (r.fitness < c.min_fitness)
-    r.reason = format("fitness %.2f < %.2f", r.fitness, c.min_fitness);
+    r.reason = loop_reason("fitness %.2f < %.2f", r.fitness, c.min_fitness);
   else if (r.rmse_m > c.max_rmse_m)
-    r.reason = format("rmse %.3f m > %.3f m", r.rmse_m, c.max_rmse_m);
-  else if (r.correction_m > c.max_correction_m)
-    r.reason = format("correction %.2f m > %.2f m", r.correction_m, c.max_correction_m);
+    r.reason = loop_reason("rmse %.3f m > %.3f m", r.rmse_m, c.max_rmse_m);
   else if (icp.information.eigenvalues[5] <= 0)
     r.reason = "no information";
   if (!r.reason.empty()) return r;
@@ -126,6 +123,21 @@ LoopResult verify_loop(const std::vector<Keyframe>& kfs, const std::vector<Eigen
   info += registration::Matrix6d::Identity() * 1e-6 * info.diagonal().maxCoeff();
   r.information = info;
   r.accepted = true;
+  return r;
+}
+
+LoopResult verify_loop(const std::vector<Keyframe>& kfs, const std::vector<Eigen::Isometry3d>& T,
+                       const LoopCandidate& cand, const LoopClosureConfig& c) {
+  if (cand.from >= kfs.size() || cand.to >= kfs.size() || kfs.size() != T.size())
+    throw std::invalid_argument("loop closure: candidate names a keyframe that does not exist");
+  if (c.icp_distances_m.empty()) throw std::invalid_argument("loop closure: no ICP distances");
+  LoopResult r = refine_loop(submap(kfs, T, cand.from, c), submap(kfs, T, cand.to, c), cand,
+                             T[cand.from].inverse() * T[cand.to], c);
+  if (r.accepted && r.correction_m > c.max_correction_m) {
+    r.accepted = false;
+    r.reason = loop_reason("correction %.2f m > %.2f m", r.correction_m, c.max_correction_m);
+    r.information = registration::Matrix6d::Zero();
+  }
   return r;
 }
 

@@ -147,6 +147,22 @@ MappingResult Mapper::finish(const std::vector<SurveyedPoint>& survey,
       }
       r.loops.push_back(std::move(l));
     }
+    if (round == 0 && config_.place_recognition && !kfs.empty()) {
+      if (progress) progress("place recognition", 0, 1);
+      const PlaceDescriptors places = describe_places(kfs, current, config_.loops, config_.places);
+      const auto pcands = place_candidates(kfs, current, places, cands, config_.places);
+      done = 0;
+      for (const auto& c : pcands) {
+        if (progress) progress("place recognition", ++done, pcands.size());
+        if (!tested.insert({c.from, c.to}).second) continue;
+        LoopResult l = verify_place(places, current, c, config_.loops, config_.places);
+        if (l.accepted) {
+          edges.push_back({c.from, c.to, l.T_from_to, l.information, true});
+          ++accepted;
+        }
+        r.loops.push_back(std::move(l));
+      }
+    }
     if (accepted == 0) break;
     if (progress) progress("pose graph", 0, 1);
     r.graph = optimize_pose_graph(r.odometry_poses, edges, floors, gravity, anchors, config_.graph);

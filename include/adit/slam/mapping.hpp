@@ -1,8 +1,9 @@
 #pragma once
 // A whole mapping run, in memory: the odometry frame by frame, keyframes, and at the end
 // floor planes, loop closures (two rounds: on the odometry, then on the first optimized
-// estimate), the pose graph (optionally anchored on surveyed points) and the map. The
-// world frame is the odometry frame (the first frame's sensor frame).
+// estimate; optionally FPFH place recognition in the first), the pose graph (optionally anchored on
+// surveyed points) and the map. The world frame is the odometry frame (the first frame's sensor
+// frame).
 
 #include <Eigen/Geometry>
 #include <functional>
@@ -17,6 +18,7 @@
 #include "adit/slam/loop_closure.hpp"
 #include "adit/slam/map_assembly.hpp"
 #include "adit/slam/odometry.hpp"
+#include "adit/slam/place_recognition.hpp"
 #include "adit/slam/pose_graph.hpp"
 #include "adit/trajectory.hpp"
 
@@ -34,6 +36,11 @@ struct MappingConfig {
   bool gravity_priors = true;  ///< from the IMU, when there is one and no survey anchors
   LoopClosureConfig loops;
   int loop_rounds = 2;
+  /// FPFH place recognition in the first loop round (after the distance rule), for loops
+  /// the odometry drifted past the distance rule's reach. Off by default: on bench_mapping
+  /// (332 m, 130 keyframes) it added 22-30 s to a back end of 5-12 s (odometry ~20 s).
+  bool place_recognition = false;
+  PlaceRecognitionConfig places;
   PoseGraphConfig graph;
   MapAssemblyConfig assembly;
   double odometry_sigma_m = 0.02;               ///< m, per edge, plus the share below
