@@ -25,7 +25,6 @@ ImuIncrement integrate_imu(const std::vector<ImuSample>& samples, double t0, dou
   double t = t0;
   Eigen::Matrix3d R = R0;
   Eigen::Vector3d v = Eigen::Vector3d::Zero();
-  Eigen::Vector3d wsum = Eigen::Vector3d::Zero();
   while (t < t1) {
     const double next = i + 1 < samples.size() ? std::min(samples[i + 1].t, t1) : t1;
     const double dt = std::max(0.0, next - t);
@@ -34,7 +33,6 @@ ImuIncrement integrate_imu(const std::vector<ImuSample>& samples, double t0, dou
     const Eigen::Vector3d a = R * s.accel;
     inc.dp += v * dt + 0.5 * a * dt * dt;
     v += a * dt;
-    wsum += w * dt;
     R = R * exp_so3(w * dt);
     if (s.t >= t0 && s.t <= t1) ++inc.samples;
     t = next;
@@ -44,7 +42,6 @@ ImuIncrement integrate_imu(const std::vector<ImuSample>& samples, double t0, dou
   // The loop above can stop early only when t reached t1.
   inc.R1 = R;
   inc.dv = v;
-  inc.mean_gyro = wsum / (t1 - t0);
   return inc;
 }
 

@@ -35,15 +35,6 @@ std::vector<Eigen::Vector3d> voxelize(const std::vector<Eigen::Vector3d>& pts, d
   return out;
 }
 
-}  // namespace
-
-double Odometry::motion_metric(const Eigen::Isometry3d& D) const {
-  const double rot = Eigen::AngleAxisd(D.linear()).angle();
-  return D.translation().norm() + 2.0 * config_.threshold_range * std::sin(0.5 * rot);
-}
-
-namespace {
-
 void validate(const OdometryConfig& c) {
   if (!(c.min_range >= 0 && c.max_range > c.min_range))
     throw std::invalid_argument("Odometry: need 0 <= min_range < max_range");
@@ -71,6 +62,11 @@ Odometry::Odometry(const OdometryConfig& config, std::vector<ImuSample> imu)
     if (imu_[i].t < imu_[i - 1].t)
       throw std::invalid_argument("Odometry: IMU sample " + std::to_string(i) +
                                   " goes back in time");
+}
+
+double Odometry::motion_metric(const Eigen::Isometry3d& D) const {
+  const double rot = Eigen::AngleAxisd(D.linear()).angle();
+  return D.translation().norm() + 2.0 * config_.threshold_range * std::sin(0.5 * rot);
 }
 
 double Odometry::threshold() const {

@@ -17,11 +17,10 @@ struct ImuSample {
 /// the gyro bias removed; gravity and the accelerometer bias are NOT removed here
 /// (the motion filter estimates them as one world-frame correction).
 struct ImuIncrement {
-  Eigen::Matrix3d R1 = Eigen::Matrix3d::Identity();     ///< orientation at t1
-  Eigen::Vector3d dv = Eigen::Vector3d::Zero();         ///< sum of R f dt, m/s (odometry frame)
-  Eigen::Vector3d dp = Eigen::Vector3d::Zero();         ///< double integral of R f, m
-  Eigen::Vector3d mean_gyro = Eigen::Vector3d::Zero();  ///< rad/s, bias removed
-  int samples = 0;                                      ///< samples that fell in [t0, t1]
+  Eigen::Matrix3d R1 = Eigen::Matrix3d::Identity();  ///< orientation at t1
+  Eigen::Vector3d dv = Eigen::Vector3d::Zero();      ///< sum of R f dt, m/s (odometry frame)
+  Eigen::Vector3d dp = Eigen::Vector3d::Zero();      ///< double integral of R f, m
+  int samples = 0;                                   ///< samples that fell in [t0, t1]
 };
 
 /// Samples must be sorted by time. Piecewise-constant integration (each sample holds until
