@@ -20,6 +20,7 @@ import json
 import os
 import statistics
 import sys
+import tempfile
 import time
 import urllib.parse
 import uuid
@@ -74,7 +75,8 @@ def main():
              open(os.path.join(a.demo, s["trajectory"]), "rb").read())])
         uploads.append((s, ctype, body))
     query = "?gravity_aligned=true" if a.gravity_aligned else ""
-    proc, url = start_server(a.server, [("demo", a.map)], a.out + ".server.log")
+    log = os.path.join(tempfile.gettempdir(), "adit_server_bench.log")
+    proc, url = start_server(a.server, [("demo", a.map)], log)
     host = urllib.parse.urlparse(url)
 
     def send(upload):
