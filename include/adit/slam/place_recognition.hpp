@@ -5,9 +5,10 @@
 // the path whose descriptors are nearest become loop candidates, whatever the current pose
 // estimate says, so loops are found past the distance rule's reach. Each candidate is
 // verified by global registration of the two submaps (FPFH, RANSAC, ICP), then the loop
-// closure's fine ICP and gates (refine_loop), and two gates for look-alike tunnels: an
-// ambiguous registration (a second pose nearly as good) and weak information (a straight
-// drift lets the pose slide) are rejected, each with its reason.
+// closure's fine ICP and gates (refine_loop), and three gates for look-alike tunnels: an
+// ambiguous registration (a second pose nearly as good), weak information (a straight
+// drift lets the pose slide) and a pose beyond the odometry's drift bound are rejected,
+// each with its reason.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
