@@ -135,33 +135,32 @@ MappingResult Mapper::finish(const std::vector<SurveyedPoint>& survey,
   r.graph = optimize_pose_graph(current, edges, floors, gravity, anchors, config_.graph);
   current = r.graph.T_world_node;
   for (int round = 0; round < config_.loop_rounds; ++round) {
-    const auto cands = loop_candidates(kfs, current, config_.loops);
-    std::size_t accepted = 0, done = 0;
-    for (const auto& c : cands) {
-      if (progress) progress("loop closure", ++done, cands.size());
-      if (!tested.insert({c.from, c.to}).second) continue;
-      LoopResult l = verify_loop(kfs, current, c, config_.loops);
-      if (l.accepted) {
-        edges.push_back({c.from, c.to, l.T_from_to, l.information, true});
-        ++accepted;
-      }
-      r.loops.push_back(std::move(l));
-    }
-    if (round == 0 && config_.place_recognition && !kfs.empty()) {
-      if (progress) progress("place recognition", 0, 1);
-      const PlaceDescriptors places = describe_places(kfs, current, config_.loops, config_.places);
-      const auto pcands = place_candidates(kfs, current, places, cands, config_.places);
-      done = 0;
-      for (const auto& c : pcands) {
-        if (progress) progress("place recognition", ++done, pcands.size());
+    std::size_t accepted = 0;
+    // Each candidate once over all rounds and sources; accepted ones become robust edges.
+    const auto verify_all = [&](const char* stage, const std::vector<LoopCandidate>& cands,
+                                const auto& verify) {
+      std::size_t done = 0;
+      for (const auto& c : cands) {
+        if (progress) progress(stage, ++done, cands.size());
         if (!tested.insert({c.from, c.to}).second) continue;
-        LoopResult l = verify_place(places, current, c, config_.loops, config_.places);
+        LoopResult l = verify(c);
         if (l.accepted) {
           edges.push_back({c.from, c.to, l.T_from_to, l.information, true});
           ++accepted;
         }
         r.loops.push_back(std::move(l));
       }
+    };
+    const auto cands = loop_candidates(kfs, current, config_.loops);
+    verify_all("loop closure", cands,
+               [&](const LoopCandidate& c) { return verify_loop(kfs, current, c, config_.loops); });
+    if (round == 0 && config_.place_recognition && !kfs.empty()) {
+      if (progress) progress("place recognition", 0, 1);
+      const PlaceDescriptors places = describe_places(kfs, current, config_.loops, config_.places);
+      verify_all("place recognition", place_candidates(kfs, current, places, cands, config_.places),
+                 [&](const LoopCandidate& c) {
+                   return verify_place(places, current, c, config_.loops, config_.places);
+                 });
     }
     if (accepted == 0) break;
     if (progress) progress("pose graph", 0, 1);
