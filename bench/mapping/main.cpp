@@ -24,7 +24,8 @@ int main(int argc, char** argv) {
   // Drift A 140 m, B's legs 50 m, 15 m bends, 70 m side (tests/slam/slam_fixtures.hpp).
   const slam::testing::LoopRoute route = slam::testing::loop_route(140, 50, 15, 70);
   const auto t_sim = Clock::now();
-  const auto run = slam::testing::simulate_run(route.layout, route.path, 5, true, 0.25);
+  const auto run =
+      slam::testing::simulate_run(route.layout, route.path, 5, {.mesh_resolution_m = 0.25});
   const sim::Trajectory& traj = run->trajectory;
   const std::vector<double>& times = run->times;
   const std::vector<PointCloud>& frames = run->frames;

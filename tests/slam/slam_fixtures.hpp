@@ -47,14 +47,14 @@ struct RunOptions {
   bool noise = true;               ///< range noise and dropouts
   double mesh_resolution_m = 0.2;  ///< of the mine's mesh
   sim::MotionConfig motion = sim::vehicle_motion();
-  std::vector<sim::MovingObject> movers;  ///< people and vehicles seen by the frames
+  std::vector<sim::MovingObject> movers = {};  ///< people and vehicles seen by the frames
 };
 
 /// A VLP-16 run along `path` through the mine of `layout`: raw frames, a noisy IMU and the
 /// exact trajectory.
 inline std::unique_ptr<SimRun> simulate_run(const sim::MineLayout& layout,
                                             const std::vector<Eigen::Vector3d>& path,
-                                            std::uint64_t seed, const RunOptions& o) {
+                                            std::uint64_t seed, const RunOptions& o = {}) {
   auto run = std::make_unique<SimRun>();
   sim::MeshConfig mc;
   mc.resolution_m = o.mesh_resolution_m;
@@ -74,17 +74,6 @@ inline std::unique_ptr<SimRun> simulate_run(const sim::MineLayout& layout,
   return run;
 }
 
-/// The same with noise on or off and the mesh resolution (m).
-inline std::unique_ptr<SimRun> simulate_run(const sim::MineLayout& layout,
-                                            const std::vector<Eigen::Vector3d>& path,
-                                            std::uint64_t seed, bool noise = true,
-                                            double mesh_resolution = 0.2) {
-  RunOptions o;
-  o.noise = noise;
-  o.mesh_resolution_m = mesh_resolution;
-  return simulate_run(layout, path, seed, o);
-}
-
 /// The drift of `preset` that a one-drift run follows, without the others.
 inline sim::MineLayout first_drift(const std::string& preset, std::uint64_t seed) {
   sim::MineLayout layout = sim::make_layout(preset, seed);
@@ -95,19 +84,11 @@ inline sim::MineLayout first_drift(const std::string& preset, std::uint64_t seed
 
 /// The preset's first drift only, from arc length `from` to `to` (m).
 inline std::unique_ptr<SimRun> simulate_run(const std::string& preset, double from, double to,
-                                            std::uint64_t seed, const RunOptions& o) {
+                                            std::uint64_t seed = 3, const RunOptions& o = {}) {
   const sim::MineLayout layout = first_drift(preset, seed);
   std::vector<Eigen::Vector3d> path;
   append_range(path, layout.drifts[0].centerline, from, to);
   return simulate_run(layout, path, seed, o);
-}
-
-/// The same with noise on or off.
-inline std::unique_ptr<SimRun> simulate_run(const std::string& preset, double from, double to,
-                                            std::uint64_t seed = 3, bool noise = true) {
-  RunOptions o;
-  o.noise = noise;
-  return simulate_run(preset, from, to, seed, o);
 }
 
 /// A loop and the route around it. Drift A runs east `a_length` m from the origin; drift B

@@ -25,7 +25,7 @@ TEST(Deskew, TwistRoundTrip) {
 TEST(Deskew, DistortedSimulatedFrameIsUndistortedWithinNoise) {
   // Exact ranges (no noise): deskewed points must match the points seen from the pose at
   // the reference time to well under the VLP-16's 2 cm range noise.
-  const auto run = testing::simulate_run("regular_drift", 10, 60, 5, false);
+  const auto run = testing::simulate_run("regular_drift", 10, 60, 5, {.noise = false});
   std::size_t k = 0;
   while (k + 1 < run->times.size() && run->times[k] < 6.0) ++k;  // cruising at 5 m/s
   const PointCloud& f = run->frames[k];
@@ -64,7 +64,7 @@ TEST(Deskew, GyroTrackFollowsVibrationAConstantTwistCannot) {
   // The same cruising frame, all ranges, with the simulated IMU (noise and turn-on bias,
   // which is not removed here): the vehicle's 3 Hz pitch and roll shake turns the sensor by
   // up to ~0.9 deg within a sweep, which a constant twist averages away.
-  const auto run = testing::simulate_run("regular_drift", 10, 60, 5, false);
+  const auto run = testing::simulate_run("regular_drift", 10, 60, 5, {.noise = false});
   std::size_t k = 0;
   while (k + 1 < run->times.size() && run->times[k] < 6.0) ++k;
   const PointCloud& f = run->frames[k];

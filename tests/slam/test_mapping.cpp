@@ -17,7 +17,7 @@ constexpr double kDeg = M_PI / 180.0;
 const testing::SimRun& loop_run() {
   static const auto run = [] {
     const testing::LoopRoute r = testing::loop_route(60, 20, 8, 20);
-    return testing::simulate_run(r.layout, r.path, 5, true, 0.25);
+    return testing::simulate_run(r.layout, r.path, 5, {.mesh_resolution_m = 0.25});
   }();
   return *run;
 }
@@ -96,7 +96,7 @@ const testing::SimRun& two_level_run() {
     m.drifts.push_back(a);
     std::vector<Eigen::Vector3d> path;
     testing::append_range(path, m.drifts[0].centerline, 3, 80);
-    return testing::simulate_run(m, path, 6, true, 0.25);
+    return testing::simulate_run(m, path, 6, {.mesh_resolution_m = 0.25});
   }();
   return *run;
 }

@@ -55,7 +55,7 @@ std::unique_ptr<TruthKeyframes> truth_keyframes(std::unique_ptr<testing::SimRun>
 const TruthKeyframes& loop_keyframes() {
   static const auto kf = [] {
     const testing::LoopRoute r = testing::loop_route(60, 20, 8, 20);
-    return truth_keyframes(testing::simulate_run(r.layout, r.path, 5, true, 0.25));
+    return truth_keyframes(testing::simulate_run(r.layout, r.path, 5, {.mesh_resolution_m = 0.25}));
   }();
   return *kf;
 }
