@@ -1,5 +1,5 @@
 // The real adit-server binary with a real map package and the real Localizer: the
-// package is built here (map::build_map) from a synthetic T-junction of box drifts in
+// package is built here (map::build_map) from a synthetic T-junction of arched drifts in
 // EPSG:5186 grid coordinates; scans are cut from the same surfaces, moved into their own
 // frame by a known T_map_scan, and uploaded in every supported format. A scan is either
 // localized within 0.1 m and 0.5 degrees of the truth or not localized at all (never a
@@ -30,7 +30,7 @@ namespace {
 
 const Eigen::Vector3d kGridOrigin(200000.0, 600000.0, 50.0);
 
-// Points on the walls, floor and roof of a 4 m x 4 m box drift along a segment (in
+// Points on the walls, flat floor and arched roof of a 4 m wide drift along a segment (in
 // local metres), spacing `step`, with 1 cm of deterministic noise.
 void add_drift(std::vector<Eigen::Vector3d>& out, const Eigen::Vector2d& a,
                const Eigen::Vector2d& b, double step, std::mt19937& rng) {
@@ -42,11 +42,12 @@ void add_drift(std::vector<Eigen::Vector3d>& out, const Eigen::Vector2d& a,
     const Eigen::Vector2d c = a + s * d;
     for (double u = -2.0; u <= 2.0; u += step) {
       const Eigen::Vector2d side_l = c + 2.0 * n, side_r = c - 2.0 * n, across = c + u * n;
-      const double h = u + 2.0;  // 0..4 m up the walls
+      const double h = (u + 2.0) * 0.875;               // 0..3.5 m up the walls
+      const double arch = 3.5 + 0.5 * (1 - u * u / 4);  // the roof rises to 4 m mid-drift
       out.emplace_back(side_l.x(), side_l.y(), h + noise(rng));
       out.emplace_back(side_r.x(), side_r.y(), h + noise(rng));
       out.emplace_back(across.x(), across.y(), 0.0 + noise(rng));
-      out.emplace_back(across.x(), across.y(), 4.0 + noise(rng));
+      out.emplace_back(across.x(), across.y(), arch + noise(rng));
     }
   }
 }
@@ -57,8 +58,10 @@ std::vector<Eigen::Vector3d> junction_surfaces() {
   add_drift(pts, {0, 0}, {40, 0}, 0.1, rng);    // main drift along x
   add_drift(pts, {22, 2}, {22, 20}, 0.1, rng);  // branch to the north at x = 22
   add_drift(pts, {8, -2}, {14, -9}, 0.1, rng);  // a slanted niche to the south-east
-  // A pillar-like block in the main drift, so that the junction is not symmetric.
-  for (double z = 0; z <= 4.0; z += 0.1) {
+  // A pillar-like block in the main drift, so that the junction is not symmetric. (The
+  // arched roof keeps the drifts from fitting themselves upside down: with a flat roof a
+  // 6-DoF search rightly finds that flipped pose as good as the true one.)
+  for (double z = 0; z <= 3.5; z += 0.1) {
     for (double t = 0; t < 1.0; t += 0.1) {
       pts.emplace_back(30 + t, 1.0, z);
       pts.emplace_back(30 + t, 1.6, z);
@@ -191,7 +194,7 @@ TEST_F(RealMapTest, DescribesThePackage) {
 }
 
 TEST_F(RealMapTest, EveryUploadFormatLocalizesOrAbstains) {
-  const Scan scan = cut_scan(*surfaces_, {22, 0, 1.5}, 9.0, 35.0);
+  const Scan scan = cut_scan(*surfaces_, {24, 0, 1.5}, 9.0, 35.0);
   ASSERT_GT(scan.cloud.size(), 5000u);
   int localized = 0, not_localized = 0;
   for (const auto& [ext, format] :
