@@ -199,7 +199,7 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
     if (static_cast<int>(refined.size()) >= cfg.max_fine_hypotheses) break;
     if (c.h.score < cfg.fine_score_ratio * coarse_best) break;
     Refined x;
-    x.icp = registration::align_icp(q.fine, map.point_index(), impl_->normals,
+    x.icp = registration::align_icp(q.fine_icp, map.point_index(), impl_->normals,
                                     c.icp.T_target_source, ic);
     if (is_duplicate(refined, x.icp.T_target_source)) continue;
     refined.push_back(std::move(x));
@@ -217,6 +217,15 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
   }
   std::stable_sort(refined.begin(), refined.end(),
                    [](const Refined& a, const Refined& b) { return a.h.score > b.h.score; });
+  if (!refined.empty() && q.fine_icp.size() < q.fine.size()) {
+    // The best pose's information and residual over the whole fine cloud, not the subset.
+    ic.max_iterations = 0;
+    auto& best = refined.front().icp;
+    const auto full = registration::align_icp(q.fine, map.point_index(), impl_->normals,
+                                              best.T_target_source, ic);
+    best.information = full.information;
+    best.inlier_rmse = full.inlier_rmse;
+  }
   stage("verification");
 
   // A levelled scan's true pose stays level through 6-DoF ICP; a hypothesis that tilts is a

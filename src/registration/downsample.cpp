@@ -1,17 +1,21 @@
 #include "adit/registration/downsample.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
 
+#include "adit/registration/parallel.hpp"
+
 namespace adit::registration {
 namespace {
 
 constexpr int kKeyBits = 21;  // per axis; cell coordinates in [0, 2^21)
 constexpr std::int64_t kMaxCells = std::int64_t{1} << kKeyBits;
+constexpr std::size_t kIsolatedChunk = 8192;  // points per task of the neighbour count
 
 struct Grid {
   Eigen::Vector3d origin;  // corner of cell (0, 0, 0)
@@ -71,8 +75,9 @@ struct Entry {
 }  // namespace
 
 std::vector<int> non_isolated_indices(const Points& points, const IsolatedPointConfig& config) {
-  if (!(config.radius > 0.f) || config.min_neighbors < 0) {
-    throw std::invalid_argument("isolated-point removal: radius must be > 0, min_neighbors >= 0");
+  if (!(config.radius > 0.f) || config.min_neighbors < 0 || config.threads < 1) {
+    throw std::invalid_argument(
+        "isolated-point removal: radius must be > 0, min_neighbors >= 0, threads >= 1");
   }
   require_finite(points);
   std::vector<int> kept;
@@ -102,31 +107,40 @@ std::vector<int> non_isolated_indices(const Points& points, const IsolatedPointC
     auto [it, inserted] = cells.try_emplace(order[k].first, k, k + 1);
     if (!inserted) it->second.second = k + 1;
   }
+  // The point's own cell first: in a dense cloud it alone holds min_neighbors, and the
+  // 26 lookups of the adjacent cells are skipped.
+  std::vector<std::array<std::int64_t, 3>> offsets{{0, 0, 0}};
+  for (std::int64_t dx = -1; dx <= 1; ++dx)
+    for (std::int64_t dy = -1; dy <= 1; ++dy)
+      for (std::int64_t dz = -1; dz <= 1; ++dz)
+        if (dx != 0 || dy != 0 || dz != 0) offsets.push_back({dx, dy, dz});
   const float r2 = config.radius * config.radius;
   std::vector<std::uint8_t> keep(points.size(), 0);
-  for (std::size_t k = 0; k < sorted.size(); ++k) {
+  const auto count_neighbors = [&](std::size_t k) {
     const auto c = coord(sorted[k]);
     int count = 0;
-    for (std::int64_t dx = -1; dx <= 1 && count < config.min_neighbors; ++dx) {
-      for (std::int64_t dy = -1; dy <= 1 && count < config.min_neighbors; ++dy) {
-        for (std::int64_t dz = -1; dz <= 1 && count < config.min_neighbors; ++dz) {
-          const std::int64_t x = c[0] + dx, y = c[1] + dy, z = c[2] + dz;
-          if (x < 0 || y < 0 || z < 0 || x >= kMaxCells || y >= kMaxCells || z >= kMaxCells) {
-            continue;
-          }
-          const auto it = cells.find(pack(x, y, z));
-          if (it == cells.end()) continue;
-          for (std::size_t m = it->second.first; m < it->second.second; ++m) {
-            if (m != k && (sorted[m] - sorted[k]).squaredNorm() < r2 &&
-                ++count >= config.min_neighbors) {
-              break;
-            }
-          }
+    for (const auto& o : offsets) {
+      const std::int64_t x = c[0] + o[0], y = c[1] + o[1], z = c[2] + o[2];
+      if (x < 0 || y < 0 || z < 0 || x >= kMaxCells || y >= kMaxCells || z >= kMaxCells) continue;
+      const auto it = cells.find(pack(x, y, z));
+      if (it == cells.end()) continue;
+      for (std::size_t m = it->second.first; m < it->second.second; ++m) {
+        if (m != k && (sorted[m] - sorted[k]).squaredNorm() < r2 &&
+            ++count >= config.min_neighbors) {
+          return count;
         }
       }
     }
-    if (count >= config.min_neighbors) keep[static_cast<std::size_t>(order[k].second)] = 1;
-  }
+    return count;
+  };
+  const int chunks = static_cast<int>((sorted.size() + kIsolatedChunk - 1) / kIsolatedChunk);
+  detail::parallel_chunks(chunks, config.threads, [&](int chunk) {
+    const std::size_t begin = static_cast<std::size_t>(chunk) * kIsolatedChunk;
+    const std::size_t end = std::min(sorted.size(), begin + kIsolatedChunk);
+    for (std::size_t k = begin; k < end; ++k)
+      if (count_neighbors(k) >= config.min_neighbors)
+        keep[static_cast<std::size_t>(order[k].second)] = 1;
+  });
   for (std::size_t i = 0; i < keep.size(); ++i) {
     if (keep[i]) kept.push_back(static_cast<int>(i));
   }

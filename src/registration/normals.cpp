@@ -7,12 +7,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "adit/registration/parallel.hpp"
 #include "adit/registration/point_index.hpp"
 
 namespace adit::registration {
 namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+constexpr int kChunk = 1024;  // points per task
 
 void require_finite(const Points& points, const char* what) {
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -40,9 +42,9 @@ Eigen::Vector3f facing(const Eigen::Vector3f& n, const Eigen::Vector3f& p,
 
 NormalEstimate estimate_normals(const Points& points, const NormalConfig& config) {
   if (!(config.radius > 0.f) || config.max_neighbors < 3 || config.min_neighbors < 3 ||
-      config.min_neighbors > config.max_neighbors) {
+      config.min_neighbors > config.max_neighbors || config.threads < 1) {
     throw std::invalid_argument(
-        "estimate_normals: need radius > 0 and 3 <= min_neighbors <= max_neighbors");
+        "estimate_normals: need radius > 0, 3 <= min_neighbors <= max_neighbors, threads >= 1");
   }
   require_finite(points, "estimate_normals");
   NormalEstimate out;
@@ -52,26 +54,29 @@ NormalEstimate estimate_normals(const Points& points, const NormalConfig& config
   if (points.empty()) return out;
 
   const PointIndex index(points);
-  std::vector<Neighbor> neighbors;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    index.radius(points[i], config.radius, neighbors, config.max_neighbors);
-    if (static_cast<int>(neighbors.size()) < config.min_neighbors) continue;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& nb : neighbors) mean += points[nb.index].cast<double>();
-    mean /= static_cast<double>(neighbors.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto& nb : neighbors) {
-      const Eigen::Vector3d d = points[nb.index].cast<double>() - mean;
-      cov.noalias() += d * d.transpose();
+  const int n = static_cast<int>(points.size());
+  detail::parallel_chunks((n + kChunk - 1) / kChunk, config.threads, [&](int chunk) {
+    std::vector<Neighbor> neighbors;
+    for (int i = chunk * kChunk; i < std::min(n, (chunk + 1) * kChunk); ++i) {
+      index.radius(points[i], config.radius, neighbors, config.max_neighbors);
+      if (static_cast<int>(neighbors.size()) < config.min_neighbors) continue;
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (const auto& nb : neighbors) mean += points[nb.index].cast<double>();
+      mean /= static_cast<double>(neighbors.size());
+      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+      for (const auto& nb : neighbors) {
+        const Eigen::Vector3d d = points[nb.index].cast<double>() - mean;
+        cov.noalias() += d * d.transpose();
+      }
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+      const Eigen::Vector3d lambda = eig.eigenvalues().cwiseMax(0.0);  // ascending
+      // (Nearly) collinear or coincident neighbours: the plane is undetermined.
+      if (!(lambda[1] > 1e-8 * lambda[2]) || !(lambda[2] > 0.0)) continue;
+      out.normals[i] = eig.eigenvectors().col(0).normalized().cast<float>();
+      out.curvature[i] = static_cast<float>(lambda[0] / lambda.sum());
+      out.valid[i] = 1;
     }
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-    const Eigen::Vector3d lambda = eig.eigenvalues().cwiseMax(0.0);  // ascending
-    // (Nearly) collinear or coincident neighbours: the plane is undetermined.
-    if (!(lambda[1] > 1e-8 * lambda[2]) || !(lambda[2] > 0.0)) continue;
-    out.normals[i] = eig.eigenvectors().col(0).normalized().cast<float>();
-    out.curvature[i] = static_cast<float>(lambda[0] / lambda.sum());
-    out.valid[i] = 1;
-  }
+  });
   out.num_invalid = static_cast<int>(std::count(out.valid.begin(), out.valid.end(), 0));
   return out;
 }

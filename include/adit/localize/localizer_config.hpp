@@ -62,6 +62,11 @@ struct LocalizerConfig {
   /// 6-DoF floor in `ransac.min_iterations`).
   int gravity_min_iterations = 20'000;
   double icp_fine_distance = 0.3;
+  /// Fine ICP iterates on at most this many fine points, evenly spread (0: all). The map is
+  /// 0.5 m voxels, so more do not sharpen the pose: on 54 simulated sections 8000 gave the
+  /// outcomes of all (up to 45k) at half the fine-ICP time. Verification and the reported
+  /// information matrix use every fine point.
+  int icp_max_points = 8000;
   registration::IcpConfig icp = [] {
     registration::IcpConfig c;
     c.num_threads = 2;
