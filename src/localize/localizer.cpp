@@ -68,6 +68,25 @@ bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double t,
   return dt < t && dr < r_deg;
 }
 
+// The valid descriptors to match: all, or when there are more than `cap`, every k-th of them
+// in the coarse cloud's cell order (so the subset stays spread over the scan).
+std::vector<std::uint8_t> matched_subset(const std::vector<std::uint8_t>& valid, int cap) {
+  const auto n = std::count(valid.begin(), valid.end(), std::uint8_t{1});
+  if (cap <= 0 || n <= cap) return valid;
+  std::vector<std::uint8_t> keep(valid.size(), 0);
+  const double step = static_cast<double>(n) / cap;
+  double next = 0;
+  int seen = 0;
+  for (std::size_t i = 0; i < valid.size(); ++i) {
+    if (!valid[i]) continue;
+    if (seen++ >= next) {
+      keep[i] = 1;
+      next += step;
+    }
+  }
+  return keep;
+}
+
 struct Refined {
   Hypothesis h;
   registration::IcpResult icp;
@@ -129,8 +148,9 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
                         std::to_string(q.coarse.size()) + " voxels lack a normal)");
 
   // 2. Correspondences in feature space, restricted to the prior region.
-  registration::Correspondences matches =
-      impl_->features().match(q.features.features, q.features.valid, cfg.matching);
+  registration::Correspondences matches = impl_->features().match(
+      q.features.features, matched_subset(q.features.valid, cfg.max_matched_features),
+      cfg.matching);
   const auto& map_points = map.point_index().points();
   if (region.restricted)
     std::erase_if(matches, [&](const registration::Correspondence& c) {

@@ -40,6 +40,9 @@ struct LocalizerConfig {
     c.threads = 2;
     return c;
   }();
+  /// At most this many query descriptors are matched (0: all), evenly spread over the scan;
+  /// RANSAC still validates against every coarse point. A 20 m VLP-16 section has ~9000.
+  int max_matched_features = 5000;
   registration::RansacConfig ransac = [] {
     registration::RansacConfig c;
     c.max_iterations = 200'000;
