@@ -1,6 +1,8 @@
 #pragma once
-// Fast Point Feature Histograms (Rusu et al. 2009; PCL's FPFHEstimationOMP): 33 bins,
-// three 11-bin histograms of the Darboux-frame angles, each normalised to sum 100.
+// Fast Point Feature Histograms (Rusu et al. 2009): 33 bins, three 11-bin histograms of the
+// Darboux-frame angles (pcl::computePairFeatures), each normalised to sum 100. The bins,
+// weights and normalisation are PCL's FPFHEstimation's (test_fpfh_pcl.cpp checks that the
+// descriptors agree); unlike it, each point's neighbourhood is searched once, not twice.
 //
 // Neighbourhoods are true radius searches capped at the `max_neighbors` nearest points.
 // Points whose normal is invalid (non-finite, or not unit length within 1e-3) take no
@@ -18,7 +20,10 @@ namespace adit::registration {
 struct FpfhConfig {
   float radius = 2.5f;      ///< m (the paper: 5 x the 0.5 m voxel, normals at 1 m)
   int max_neighbors = 100;  ///< nearest neighbours kept within the radius
-  int threads = 2;          ///< OpenMP threads inside PCL, >= 1
+  int threads = 2;          ///< >= 1; the result does not depend on it
+  /// The neighbour lists found for the first pass are kept for the second up to this many
+  /// entries in all (8 bytes each); a larger cloud (a map build) is searched twice.
+  std::size_t max_cached_neighbors = 20'000'000;
 };
 
 struct FpfhResult {
