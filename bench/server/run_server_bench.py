@@ -104,11 +104,13 @@ def main():
               "cpu_count": os.cpu_count()}
     try:
         send(uploads[0])  # warm-up (page cache, first allocation)
-        walls, stages, outcomes = [], {}, {}
+        walls, stages, outcomes, per_request = [], {}, {}, []
         for _ in range(a.repeat):
             for u in uploads:
                 s, status, wall, result = send(u)
                 walls.append(wall)
+                per_request.append({"section": s["id"], "wall_s": wall,
+                                    "server_total_ms": result.get("timing_ms", {}).get("total")})
                 for k, v in result.get("timing_ms", {}).items():
                     stages.setdefault(k, []).append(v)
                 o = outcome(s, status, result)
@@ -119,7 +121,7 @@ def main():
             "requests": len(walls), "latency_p50_s": percentile(walls, 50),
             "latency_p95_s": percentile(walls, 95),
             "stage_median_ms": {k: statistics.median(v) for k, v in stages.items()},
-            "outcomes": outcomes}
+            "outcomes": outcomes, "per_request": per_request}
         jobs = [u for _ in range(a.clients) for u in uploads]
         t0 = time.perf_counter()
         with concurrent.futures.ThreadPoolExecutor(max_workers=a.clients) as pool:

@@ -78,9 +78,12 @@ struct LocalizerConfig {
   /// Fine ICP and full verification only for the best coarse candidates: at most this many,
   /// and only those scoring at least this share of the best coarse score.
   /// Measured on the intersection preset: ranking by the coarse score and refining only the
-  /// best 6 lost the true pose of handheld scans, so by default every candidate is refined.
+  /// best 6 lost the true pose of handheld scans, so the count stays high. The share: on 54
+  /// simulated sections (6 presets, 6-DoF and gravity-aligned) 0.5 gave every outcome of 0
+  /// (refine all) at half the fine-ICP time; a candidate below half the best coarse score
+  /// never came within the verdict's ambiguity ratio after refinement.
   int max_fine_hypotheses = 12;
-  double fine_score_ratio = 0.0;
+  double fine_score_ratio = 0.5;
   /// Ranking after coarse ICP: looser than the final verification, since coarse ICP on
   /// 0.5 m voxels stops a few centimetres to decimetres from the optimum.
   VerificationConfig coarse_verification = [] {
