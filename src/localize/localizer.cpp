@@ -193,7 +193,7 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
         registration::IcpConfig one = ic;
         one.num_threads = 1;
         coarse_icp[static_cast<std::size_t>(i)].icp = registration::align_icp(
-            q.coarse, map.point_index(), impl_->normals,
+            q.coarse_icp, map.point_index(), impl_->normals,
             coarse.hypotheses[static_cast<std::size_t>(i)].T_target_source, one);
       });
   std::vector<Refined> candidates;

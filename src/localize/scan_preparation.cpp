@@ -84,6 +84,7 @@ PreparedScan prepare_scan(const PointCloud& scan, const Trajectory& trajectory,
   s.fine_normals = oriented_normals(s.fine, config.fine_normals, s.origins, config.interior);
   drop_invalid(s.fine, s.fine_normals);
   s.fine_icp = thinned(s.fine, config.icp_max_points);
+  s.coarse_icp = thinned(s.coarse, config.icp_coarse_max_points);
   s.ms_normals = lap();
   // The coarse cloud keeps every point (RANSAC validates against all of them); FPFH marks
   // points without a normal invalid, and matching skips them.

@@ -96,6 +96,8 @@ void run_block(long long block, int samples, const Problem& P, const RansacConfi
   const int k = cfg.model == RansacModel::gravity_4dof ? 2 : cfg.sample_size;
   const float d2 = static_cast<float>(cfg.inlier_distance * cfg.inlier_distance);
   const double eps = cfg.edge_length_ratio;
+  const bool gravity = cfg.model == RansacModel::gravity_4dof;
+  const auto vertical_tol = static_cast<float>(cfg.vertical_tolerance);
   std::array<int, 4> idx{};
   for (int it = 0; it < samples; ++it) {
     bool repeated = false;
@@ -116,6 +118,15 @@ void run_block(long long block, int samples, const Problem& P, const RansacConfi
         if (!(hi > 0.f) || std::min(ls, lt) < eps * hi) {
           edges_ok = false;
           break;
+        }
+        // Tilt fixed: the height difference of a pair survives the transform.
+        if (gravity && vertical_tol >= 0.f) {
+          const float dzs = P.src(2, idx[i]) - P.src(2, idx[j]);
+          const float dzt = P.dst(2, idx[i]) - P.dst(2, idx[j]);
+          if (std::abs(dzs - dzt) > std::max(vertical_tol, (1.f - static_cast<float>(eps)) * hi)) {
+            edges_ok = false;
+            break;
+          }
         }
       }
     }
@@ -275,6 +286,17 @@ RansacResult ransac(const Points& source, const PointIndex& target,
   if (!P.src.allFinite() || !P.dst.allFinite())
     throw std::invalid_argument("ransac: correspondence endpoints are not finite");
 
+  // Full-cloud validation on every (n / cap)-th source point when the cloud is larger.
+  Points thinned;
+  const bool thin = config.max_validation_points > 0 &&
+                    source.size() > static_cast<std::size_t>(config.max_validation_points);
+  if (thin) {
+    const double step = static_cast<double>(source.size()) / config.max_validation_points;
+    for (int i = 0; i < config.max_validation_points; ++i)
+      thinned.push_back(source[static_cast<std::size_t>(i * step)]);
+  }
+  const Points& validation_points = thin ? thinned : source;
+
   std::vector<Hypothesis> kept;
   std::vector<Eigen::Isometry3d> validated;
   int best_inliers = 0;
@@ -339,7 +361,8 @@ RansacResult ransac(const Points& source, const PointIndex& target,
       const float d2 = static_cast<float>(config.inlier_distance * config.inlier_distance);
       h.correspondence_inliers = count_inliers(P, h.T_target_source, d2);
       h.inlier_ratio = static_cast<double>(h.correspondence_inliers) / P.n;
-      validate(source, target, config.validation_distance, chosen[static_cast<std::size_t>(i)]);
+      validate(validation_points, target, config.validation_distance,
+               chosen[static_cast<std::size_t>(i)]);
     });
     st.validations += static_cast<long long>(chosen.size());
     for (const auto& h : chosen) insert_distinct(kept, h, config);

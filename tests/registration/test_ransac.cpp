@@ -147,6 +147,45 @@ TEST(Ransac, GravityFourDofNeedsFewerIterations) {
   EXPECT_LT(r4.stats.required_iterations, r6.stats.required_iterations);
 }
 
+TEST(Ransac, GravityHeightCheckRejectsSamplesBeforeTheFit) {
+  const Synthetic s = make_setup(0.06, 4, true);
+  const PointIndex target(s.target);
+  RansacConfig plain;
+  plain.model = RansacModel::gravity_4dof;
+  plain.min_iterations = 20000;
+  RansacConfig height = plain;
+  height.vertical_tolerance = 0.5;
+  const RansacResult a = ransac(s.source, target, s.corr, plain);
+  const RansacResult b = ransac(s.source, target, s.corr, height);
+  ASSERT_FALSE(b.hypotheses.empty());
+  const auto [dt, dr] = pose_error(b.hypotheses.front().T_target_source, s.T_true);
+  std::printf(
+      "height check: %lld of %lld samples rejected before a fit (without: %lld); "
+      "%.3f m %.3f deg\n",
+      b.stats.rejected_edge_length, b.stats.iterations, a.stats.rejected_edge_length, dt, dr);
+  EXPECT_LT(dt, 0.5);
+  EXPECT_LT(dr, 3.0);
+  // Of the random pairs that pass the edge-length check, most differ in height change by
+  // more than 0.5 m: the check spares their fit and inlier count.
+  const long long passed = a.stats.iterations - a.stats.rejected_edge_length;
+  EXPECT_GT(b.stats.rejected_edge_length - a.stats.rejected_edge_length, passed / 2);
+}
+
+TEST(Ransac, ValidationOnAnEvenSubsetKeepsThePose) {
+  const Synthetic s = make_setup(0.10, 1);
+  const PointIndex target(s.target);
+  RansacConfig thin;
+  thin.max_validation_points = static_cast<int>(s.source.size() / 4);
+  const RansacResult all = ransac(s.source, target, s.corr);
+  const RansacResult sub = ransac(s.source, target, s.corr, thin);
+  ASSERT_FALSE(sub.hypotheses.empty());
+  const auto [dt, dr] = pose_error(sub.hypotheses.front().T_target_source, s.T_true);
+  EXPECT_LT(dt, 0.5);
+  EXPECT_LT(dr, 3.0);
+  // The share of supported points is estimated on the subset, close to the full count.
+  EXPECT_NEAR(sub.hypotheses.front().fitness, all.hypotheses.front().fitness, 0.05);
+}
+
 // Baek et al. used Open3D's ransac_n; 3 or 4? At a fixed sample budget and a low inlier
 // ratio, 3-point samples find the pose more often (w^3 >> w^4). The test prints both rates.
 TEST(Ransac, ThreePointSamplesBeatFourAtLowInlierRatio) {

@@ -56,20 +56,29 @@ struct LocalizerConfig {
     c.distinct_translation = 2.0;
     c.distinct_rotation_deg = 20.0;
     c.num_threads = 2;
+    // Cheaper with the same outcomes on the 54 sections: validation on 3000 coarse points,
+    // and with gravity_aligned a sample pair's heights must agree (RANSAC 161 -> 98 ms).
+    c.max_validation_points = 3000;
+    c.vertical_tolerance = 0.5;
     return c;
   }();
   /// ICP in stages of shrinking correspondence distance (m).
   double icp_coarse_distance = 1.0;
   int icp_coarse_iterations = 15;  ///< coarse ICP runs on every hypothesis: kept short
+  /// Coarse ICP iterates on at most this many coarse points, evenly spread (0: all); the
+  /// coarse ranking still scores all of them. 1500 and 3000 gave the outcomes of all on the
+  /// 54 sections below (6-DoF and gravity-aligned); a 10 m VLP-16 section has ~12 000.
+  int icp_coarse_max_points = 1500;
   /// Floor on RANSAC samples with gravity_aligned (2-point samples need far fewer than the
   /// 6-DoF floor in `ransac.min_iterations`).
   int gravity_min_iterations = 20'000;
   double icp_fine_distance = 0.3;
   /// Fine ICP iterates on at most this many fine points, evenly spread (0: all). The map is
-  /// 0.5 m voxels, so more do not sharpen the pose: on 54 simulated sections 8000 gave the
-  /// outcomes of all (up to 45k) at half the fine-ICP time. Verification and the reported
-  /// information matrix use every fine point.
-  int icp_max_points = 8000;
+  /// 0.5 m voxels, so more do not sharpen the pose: on 54 simulated sections (6 presets x 9
+  /// in-map sections, seeds 1-2) 8000 and 4000 gave the outcomes of all (up to 45k points;
+  /// rotation errors moved by <= 0.07 deg). Verification and the reported information
+  /// matrix use every fine point.
+  int icp_max_points = 4000;
   registration::IcpConfig icp = [] {
     registration::IcpConfig c;
     c.num_threads = 2;

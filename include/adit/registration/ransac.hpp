@@ -30,6 +30,9 @@ struct RansacConfig {
   /// (test_ransac ThreePointSamplesBeatFourAtLowInlierRatio); N grows as 1 / w^n.
   int sample_size = 3;
   double edge_length_ratio = 0.9;  ///< epsilon: min/max of each edge pair in a sample
+  /// gravity_4dof: a sample pair's height differences in source and target may differ by at
+  /// most max(this, (1 - epsilon) x the longer edge) (m); negative disables the check.
+  double vertical_tolerance = -1.0;
   double inlier_distance = 2.5;    ///< m, |T s - t| for a correspondence to be an inlier
   double confidence = 0.999;       ///< p in N = log(1 - p) / log(1 - w^n)
   int max_iterations = 1'000'000;  ///< cap on samples drawn
@@ -44,7 +47,9 @@ struct RansacConfig {
   /// the scan inside some tunnel scores well.
   double validation_distance = 0.5;
   int max_validations = 1000;  ///< cap on full-cloud validations
-  int min_inliers = 6;         ///< correspondence inliers needed for validation
+  /// Validate on at most this many source points, every (n / cap)-th (0: all of them).
+  int max_validation_points = 0;
+  int min_inliers = 6;  ///< correspondence inliers needed for validation
   /// Validate only hypotheses with at least this share of the best correspondence-inlier
   /// count seen so far.
   double candidate_ratio = 0.5;
