@@ -166,7 +166,27 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
   rc.seed = options.seed;
   if (options.gravity_aligned) rc.min_iterations = cfg.gravity_min_iterations;
   rc.num_hypotheses = std::max(rc.num_hypotheses, options.max_hypotheses);
-  const auto coarse = registration::ransac(q.coarse, map.point_index(), matches, rc);
+  auto coarse = registration::ransac(q.coarse, map.point_index(), matches, rc);
+  if (cfg.search_elsewhere && !coarse.hypotheses.empty()) {
+    // A look-alike place (a twin drift) may collect too few correspondences to survive
+    // beside the best one: search again among the matches away from the best pose's place,
+    // so that a competitor, if there is one, reaches the verdict.
+    const Eigen::Vector3d centre = coarse.hypotheses.front().T_target_source * q.centroid;
+    const double r2 = (q.radius + cfg.elsewhere_margin) * (q.radius + cfg.elsewhere_margin);
+    registration::Correspondences elsewhere;
+    for (const auto& c : matches)
+      if ((map_points[static_cast<std::size_t>(c.target)].cast<double>() - centre).squaredNorm() >
+          r2)
+        elsewhere.push_back(c);
+    registration::RansacConfig rc2 = rc;
+    rc2.seed = rc.seed ^ 0x9e3779b97f4a7c15ull;
+    rc2.num_hypotheses = cfg.elsewhere_hypotheses;
+    rc2.min_iterations = static_cast<int>(rc.min_iterations * cfg.elsewhere_share);
+    rc2.max_validations = std::max(1, static_cast<int>(rc.max_validations * cfg.elsewhere_share));
+    const auto second = registration::ransac(q.coarse, map.point_index(), elsewhere, rc2);
+    coarse.hypotheses.insert(coarse.hypotheses.end(), second.hypotheses.begin(),
+                             second.hypotheses.end());
+  }
   stage("ransac");
   if (out_of_time()) return finish(Reason::timeout, "timed out after RANSAC");
 

@@ -1,5 +1,6 @@
 #include "scan_preparation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <set>
@@ -84,6 +85,10 @@ PreparedScan prepare_scan(const PointCloud& scan, const Trajectory& trajectory,
   s.fine_normals = oriented_normals(s.fine, config.fine_normals, s.origins, config.interior);
   drop_invalid(s.fine, s.fine_normals);
   s.fine_icp = thinned(s.fine, config.icp_max_points);
+  for (const auto& p : s.coarse) s.centroid += p.cast<double>();
+  if (!s.coarse.empty()) s.centroid /= static_cast<double>(s.coarse.size());
+  for (const auto& p : s.coarse)
+    s.radius = std::max(s.radius, (p.cast<double>() - s.centroid).norm());
   s.coarse_icp = thinned(s.coarse, config.icp_coarse_max_points);
   s.ms_normals = lap();
   // The coarse cloud keeps every point (RANSAC validates against all of them); FPFH marks

@@ -17,8 +17,10 @@ struct PreparedScan {
   registration::Normals coarse_normals, fine_normals;
   registration::FpfhResult features;  ///< of the coarse cloud
   RayOrigins origins;                 ///< trajectory positions (offset frame); may be empty
-  std::string orientation;            ///< "trajectory" or "interior"
-  double points_per_cell = 1;         ///< fine points per correlation cell
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  ///< of the coarse cloud
+  double radius = 0;           ///< m, largest distance of a coarse point from the centroid
+  std::string orientation;     ///< "trajectory" or "interior"
+  double points_per_cell = 1;  ///< fine points per correlation cell
   double ms_downsample = 0, ms_normals = 0, ms_fpfh = 0;
 };
 

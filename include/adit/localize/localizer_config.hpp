@@ -62,6 +62,17 @@ struct LocalizerConfig {
     c.vertical_tolerance = 0.5;
     return c;
   }();
+  /// A second RANSAC among the matches farther than the scan's radius plus this margin (m)
+  /// from where the best hypothesis puts the scan, with this share of the first one's
+  /// sample floor and validations; its best `elsewhere_hypotheses` join the candidates.
+  /// The first search can crowd out a look-alike place: on the twin-drift presets (seeds
+  /// 1, 2; 18 sections, 6-DoF) two scans were localized on the twin 40 m away and, on the
+  /// straight featureless drift, one reversed 77 m off; with the second search all three
+  /// are `ambiguous`. Shares 1.0 and 0.4 gave the same outcomes.
+  bool search_elsewhere = true;
+  double elsewhere_margin = 5.0;
+  int elsewhere_hypotheses = 4;
+  double elsewhere_share = 0.4;
   /// ICP in stages of shrinking correspondence distance (m).
   double icp_coarse_distance = 1.0;
   int icp_coarse_iterations = 15;  ///< coarse ICP runs on every hypothesis: kept short
