@@ -9,6 +9,7 @@
 // peak resident memory; plus the map's load time.
 //
 // Degraded inputs are made here, from the same section, deterministically per seed:
+// --set NAME=VALUE changes a Localizer setting (config_overrides.hpp), for calibration runs.
 // --noise-factor F adds isotropic Gaussian noise so that the total range noise is F times
 // the sensor's (sigma_add = sigma * sqrt(F^2 - 1)); --outliers P adds uniform points in
 // the scan's bounding box so that a share P of the result are outliers. --gravity-aligned
@@ -37,6 +38,7 @@
 #include "adit/localize/localizer_config.hpp"
 #include "adit/localize/verdict.hpp"
 #include "adit/map/package.hpp"
+#include "config_overrides.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -53,6 +55,7 @@ struct Options {
   double noise_factor = 1;
   double outliers = 0;
   double success_t_m = 0.3, success_r_deg = 2.0;
+  std::vector<std::string> overrides;  ///< --set NAME=VALUE, applied to the LocalizerConfig
 };
 
 using Clock = std::chrono::steady_clock;
@@ -304,12 +307,15 @@ int run(const Options& o) {
   const auto t_load = Clock::now();
   auto pkg = std::make_shared<const adit::map::MapPackage>(o.map);
   const double package_ms = ms_since(t_load);
-  const adit::localize::Localizer loc(pkg);
+  adit::localize::LocalizerConfig config;
+  for (const auto& a : o.overrides) adit::bench::apply_override(config, a);
+  const adit::localize::Localizer loc(pkg, config);
   const double load_ms = ms_since(t_load);
 
   json out;
   out["tool"] = "adit-bench-localize";
   out["label"] = o.label;
+  out["overrides"] = o.overrides;
   out["map"] = {{"path", fs::absolute(o.map).string()},
                 {"version", pkg->version_hex()},
                 {"points", pkg->size()},
@@ -372,6 +378,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1.0, 100.0));
   app.add_option("--outliers", o.outliers, "share of uniform outlier points added")
       ->check(CLI::Range(0.0, 0.9));
+  app.add_option("--set", o.overrides,
+                 "NAME=VALUE: change one Localizer setting for this run (repeatable; an unknown "
+                 "NAME lists the known ones), e.g. --set fine_score_ratio=0 --set "
+                 "search_elsewhere=0");
   CLI11_PARSE(app, argc, argv);
   try {
     return run(o);

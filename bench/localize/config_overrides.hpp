@@ -1,0 +1,68 @@
+#pragma once
+// `adit-bench-localize --set NAME=VALUE`: the Localizer settings a calibration run varies,
+// by the names of their LocalizerConfig fields, so two configurations can be compared on the
+// same sections (thresholds are calibrated on simulator seeds, then scored on others).
+
+#include <cstdlib>
+#include <functional>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+#include "adit/localize/localizer_config.hpp"
+
+namespace adit::bench {
+
+using Setter = std::function<void(localize::LocalizerConfig&, double)>;
+
+template <typename T>
+Setter set(T localize::LocalizerConfig::*field) {
+  return [field](localize::LocalizerConfig& c, double v) { c.*field = static_cast<T>(v); };
+}
+
+inline const std::map<std::string, Setter>& config_setters() {
+  using C = localize::LocalizerConfig;
+  static const std::map<std::string, Setter> setters = {
+      {"max_matched_features", set(&C::max_matched_features)},
+      {"icp_coarse_iterations", set(&C::icp_coarse_iterations)},
+      {"icp_coarse_max_points", set(&C::icp_coarse_max_points)},
+      {"icp_max_points", set(&C::icp_max_points)},
+      {"gravity_min_iterations", set(&C::gravity_min_iterations)},
+      {"max_fine_hypotheses", set(&C::max_fine_hypotheses)},
+      {"fine_score_ratio", set(&C::fine_score_ratio)},
+      {"search_elsewhere", set(&C::search_elsewhere)},
+      {"elsewhere_share", set(&C::elsewhere_share)},
+      {"matching.k", [](C& c, double v) { c.matching.k = static_cast<int>(v); }},
+      {"matching.checks", [](C& c, double v) { c.matching.checks = static_cast<int>(v); }},
+      {"icp.max_iterations", [](C& c, double v) { c.icp.max_iterations = static_cast<int>(v); }},
+      {"ransac.min_iterations",
+       [](C& c, double v) { c.ransac.min_iterations = static_cast<int>(v); }},
+      {"ransac.num_hypotheses",
+       [](C& c, double v) { c.ransac.num_hypotheses = static_cast<int>(v); }},
+      {"ransac.max_validation_points",
+       [](C& c, double v) { c.ransac.max_validation_points = static_cast<int>(v); }},
+      {"ransac.vertical_tolerance", [](C& c, double v) { c.ransac.vertical_tolerance = v; }},
+      {"verdict.ambiguity_ratio", [](C& c, double v) { c.verdict.ambiguity_ratio = v; }},
+  };
+  return setters;
+}
+
+/// Applies "NAME=VALUE"; throws std::invalid_argument naming the known settings otherwise.
+inline void apply_override(localize::LocalizerConfig& config, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  const std::string name = assignment.substr(0, eq);
+  const auto it = config_setters().find(name);
+  char* end = nullptr;
+  const std::string value = eq == std::string::npos ? "" : assignment.substr(eq + 1);
+  const double v = std::strtod(value.c_str(), &end);
+  if (it == config_setters().end() || value.empty() || *end != '\0') {
+    std::string known;
+    for (const auto& [k, _] : config_setters()) known += " " + k;
+    throw std::invalid_argument("--set " + assignment + ": expected NAME=NUMBER, NAME one of" +
+                                known);
+  }
+  it->second(config, v);
+}
+
+}  // namespace adit::bench
