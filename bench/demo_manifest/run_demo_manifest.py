@@ -20,7 +20,7 @@ import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "common"))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "tests", "common"))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "scripts"))
 from adit_server import start_server  # noqa: E402
 from demo_error import pose_error  # noqa: E402
