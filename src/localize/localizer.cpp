@@ -259,10 +259,11 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
                    [](const Refined& a, const Refined& b) { return a.h.score > b.h.score; });
   if (!refined.empty() && q.fine_icp.size() < q.fine.size()) {
     // The best pose's information and residual over the whole fine cloud, not the subset.
-    ic.max_iterations = 0;
+    registration::IcpConfig evaluate_only = ic;
+    evaluate_only.max_iterations = 0;
     auto& best = refined.front().icp;
     const auto full = registration::align_icp(q.fine, map.point_index(), impl_->normals,
-                                              best.T_target_source, ic);
+                                              best.T_target_source, evaluate_only);
     best.information = full.information;
     best.inlier_rmse = full.inlier_rmse;
   }
