@@ -43,6 +43,8 @@ inline const std::map<std::string, Setter>& config_setters() {
       {"ransac.max_validation_points",
        [](C& c, double v) { c.ransac.max_validation_points = static_cast<int>(v); }},
       {"ransac.vertical_tolerance", [](C& c, double v) { c.ransac.vertical_tolerance = v; }},
+      {"ransac.candidate_ratio", [](C& c, double v) { c.ransac.candidate_ratio = v; }},
+      {"ransac.inlier_distance", [](C& c, double v) { c.ransac.inlier_distance = v; }},
       {"verdict.ambiguity_ratio", [](C& c, double v) { c.verdict.ambiguity_ratio = v; }},
   };
   return setters;
