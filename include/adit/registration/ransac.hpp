@@ -72,7 +72,7 @@ struct RansacStats {
   long long iterations = 0;            ///< samples drawn
   long long required_iterations = 0;   ///< N from the best inlier ratio (capped)
   long long rejected_degenerate = 0;   ///< repeated or collinear sample
-  long long rejected_edge_length = 0;  ///< failed the edge-length check
+  long long rejected_edge_length = 0;  ///< failed the edge-length (gravity_4dof: or height) check
   long long rejected_inliers = 0;      ///< too few correspondence inliers
   long long duplicates = 0;            ///< close to an already validated hypothesis
   long long validations = 0;           ///< full-cloud validations run
