@@ -5,7 +5,7 @@
 # PCL's optional pcl_2d -> VTK dependency would put all of VTK into PCL_LIBRARIES (and
 # fails to configure without MPI for C): keep VTK out.
 set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
-find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search features filters)
+find_package(PCL 1.13 REQUIRED COMPONENTS common features)
 find_package(flann REQUIRED NO_MODULE)  # Debian libflann-dev; its headers need lz4
 
 adit_component(registration
