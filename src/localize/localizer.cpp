@@ -87,6 +87,30 @@ std::vector<std::uint8_t> matched_subset(const std::vector<std::uint8_t>& valid,
   return keep;
 }
 
+// A look-alike place (a twin drift) may collect too few correspondences to survive beside
+// the best one: a second RANSAC among the matches away from where `T_best` puts the scan,
+// so that a competitor, if there is one, reaches the verdict.
+std::vector<registration::Hypothesis> search_elsewhere(const detail::PreparedScan& q,
+                                                       const registration::PointIndex& map,
+                                                       const registration::Correspondences& matches,
+                                                       const Eigen::Isometry3d& T_best,
+                                                       const registration::RansacConfig& rc,
+                                                       const LocalizerConfig& cfg) {
+  const Eigen::Vector3d centre = T_best * q.centroid;
+  const double r = q.radius + cfg.elsewhere_margin;
+  registration::Correspondences elsewhere;
+  for (const auto& c : matches)
+    if ((map.points()[static_cast<std::size_t>(c.target)].cast<double>() - centre).squaredNorm() >
+        r * r)
+      elsewhere.push_back(c);
+  registration::RansacConfig rc2 = rc;
+  rc2.seed = rc.seed ^ 0x9e3779b97f4a7c15ull;
+  rc2.num_hypotheses = cfg.elsewhere_hypotheses;
+  rc2.min_iterations = static_cast<int>(rc.min_iterations * cfg.elsewhere_share);
+  rc2.max_validations = std::max(1, static_cast<int>(rc.max_validations * cfg.elsewhere_share));
+  return registration::ransac(q.coarse, map, elsewhere, rc2).hypotheses;
+}
+
 struct Refined {
   Hypothesis h;
   registration::IcpResult icp;
@@ -168,24 +192,9 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
   rc.num_hypotheses = std::max(rc.num_hypotheses, options.max_hypotheses);
   auto coarse = registration::ransac(q.coarse, map.point_index(), matches, rc);
   if (cfg.search_elsewhere && !coarse.hypotheses.empty()) {
-    // A look-alike place (a twin drift) may collect too few correspondences to survive
-    // beside the best one: search again among the matches away from the best pose's place,
-    // so that a competitor, if there is one, reaches the verdict.
-    const Eigen::Vector3d centre = coarse.hypotheses.front().T_target_source * q.centroid;
-    const double r2 = (q.radius + cfg.elsewhere_margin) * (q.radius + cfg.elsewhere_margin);
-    registration::Correspondences elsewhere;
-    for (const auto& c : matches)
-      if ((map_points[static_cast<std::size_t>(c.target)].cast<double>() - centre).squaredNorm() >
-          r2)
-        elsewhere.push_back(c);
-    registration::RansacConfig rc2 = rc;
-    rc2.seed = rc.seed ^ 0x9e3779b97f4a7c15ull;
-    rc2.num_hypotheses = cfg.elsewhere_hypotheses;
-    rc2.min_iterations = static_cast<int>(rc.min_iterations * cfg.elsewhere_share);
-    rc2.max_validations = std::max(1, static_cast<int>(rc.max_validations * cfg.elsewhere_share));
-    const auto second = registration::ransac(q.coarse, map.point_index(), elsewhere, rc2);
-    coarse.hypotheses.insert(coarse.hypotheses.end(), second.hypotheses.begin(),
-                             second.hypotheses.end());
+    const auto more = search_elsewhere(q, map.point_index(), matches,
+                                       coarse.hypotheses.front().T_target_source, rc, cfg);
+    coarse.hypotheses.insert(coarse.hypotheses.end(), more.begin(), more.end());
   }
   stage("ransac");
   if (out_of_time()) return finish(Reason::timeout, "timed out after RANSAC");

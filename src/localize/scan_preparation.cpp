@@ -37,16 +37,6 @@ Normals oriented_normals(const Points& points, const registration::NormalConfig&
   return registration::orient_toward_viewpoints(points, estimate.normals, vp);
 }
 
-// Every (n / cap)-th point: the cloud is in cell order, so the subset stays spread out.
-Points thinned(const Points& points, int cap) {
-  if (cap <= 0 || points.size() <= static_cast<std::size_t>(cap)) return points;
-  Points out;
-  out.reserve(static_cast<std::size_t>(cap));
-  const double step = static_cast<double>(points.size()) / cap;
-  for (int i = 0; i < cap; ++i) out.push_back(points[static_cast<std::size_t>(i * step)]);
-  return out;
-}
-
 double points_per_cell(const Points& points, double edge) {
   std::set<std::tuple<int, int, int>> cells;
   for (const auto& p : points)
@@ -84,12 +74,12 @@ PreparedScan prepare_scan(const PointCloud& scan, const Trajectory& trajectory,
   s.coarse_normals = oriented_normals(s.coarse, config.coarse_normals, s.origins, config.interior);
   s.fine_normals = oriented_normals(s.fine, config.fine_normals, s.origins, config.interior);
   drop_invalid(s.fine, s.fine_normals);
-  s.fine_icp = thinned(s.fine, config.icp_max_points);
+  s.fine_icp = registration::evenly_spaced(s.fine, config.icp_max_points);
   for (const auto& p : s.coarse) s.centroid += p.cast<double>();
   if (!s.coarse.empty()) s.centroid /= static_cast<double>(s.coarse.size());
   for (const auto& p : s.coarse)
     s.radius = std::max(s.radius, (p.cast<double>() - s.centroid).norm());
-  s.coarse_icp = thinned(s.coarse, config.icp_coarse_max_points);
+  s.coarse_icp = registration::evenly_spaced(s.coarse, config.icp_coarse_max_points);
   s.ms_normals = lap();
   // The coarse cloud keeps every point (RANSAC validates against all of them); FPFH marks
   // points without a normal invalid, and matching skips them.

@@ -207,4 +207,13 @@ DownsampleResult downsample(const Points& points, const DownsampleConfig& config
   return result;
 }
 
+Points evenly_spaced(const Points& points, int cap) {
+  if (cap <= 0 || points.size() <= static_cast<std::size_t>(cap)) return points;
+  Points out;
+  out.reserve(static_cast<std::size_t>(cap));
+  const double step = static_cast<double>(points.size()) / cap;
+  for (int i = 0; i < cap; ++i) out.push_back(points[static_cast<std::size_t>(i * step)]);
+  return out;
+}
+
 }  // namespace adit::registration

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "adit/registration/downsample.hpp"
 #include "adit/registration/parallel.hpp"
 
 namespace adit::registration {
@@ -286,16 +287,7 @@ RansacResult ransac(const Points& source, const PointIndex& target,
   if (!P.src.allFinite() || !P.dst.allFinite())
     throw std::invalid_argument("ransac: correspondence endpoints are not finite");
 
-  // Full-cloud validation on every (n / cap)-th source point when the cloud is larger.
-  Points thinned;
-  const bool thin = config.max_validation_points > 0 &&
-                    source.size() > static_cast<std::size_t>(config.max_validation_points);
-  if (thin) {
-    const double step = static_cast<double>(source.size()) / config.max_validation_points;
-    for (int i = 0; i < config.max_validation_points; ++i)
-      thinned.push_back(source[static_cast<std::size_t>(i * step)]);
-  }
-  const Points& validation_points = thin ? thinned : source;
+  const Points validation_points = evenly_spaced(source, config.max_validation_points);
 
   std::vector<Hypothesis> kept;
   std::vector<Eigen::Isometry3d> validated;

@@ -59,4 +59,8 @@ std::vector<int> non_isolated_indices(const Points& points, const IsolatedPointC
 /// Throws std::invalid_argument on non-finite points or invalid parameters.
 DownsampleResult downsample(const Points& points, const DownsampleConfig& config = {});
 
+/// At most `cap` of the points: every (n / cap)-th, in their order (a downsampled cloud is in
+/// cell order, so the subset stays spread over it); all of them when cap <= 0 or n <= cap.
+Points evenly_spaced(const Points& points, int cap);
+
 }  // namespace adit::registration
