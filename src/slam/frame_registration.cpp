@@ -127,11 +127,20 @@ Eigen::Matrix3d translation_covariance(const registration::Information& info, do
   const Matrix6d B = to_normalised(info).inverse();
   Eigen::Matrix3d cov = (B * cov_y * B.transpose()).topLeftCorner<3, 3>();
   // The weak directions' translation part gets weak_variance.
+  for (const Eigen::Vector3d& u : weak_translations(info, weak))
+    cov += weak_variance * u * u.transpose();
+  return 0.5 * (cov + cov.transpose());
+}
+
+std::vector<Eigen::Vector3d> weak_translations(const registration::Information& info,
+                                               const std::vector<int>& weak) {
+  const Matrix6d B = to_normalised(info).inverse();
+  std::vector<Eigen::Vector3d> out;
   for (int i : weak) {
     const Eigen::Vector3d u = (B * info.eigenvectors.col(i)).head<3>();
-    if (u.norm() > 1e-6) cov += weak_variance * (u / u.norm()) * (u / u.norm()).transpose();
+    if (u.norm() > 1e-6) out.push_back(u.normalized());
   }
-  return 0.5 * (cov + cov.transpose());
+  return out;
 }
 
 FrameRegistration register_frame(const std::vector<Eigen::Vector3d>& source, const LocalMap& map,

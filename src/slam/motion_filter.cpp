@@ -40,11 +40,24 @@ void MotionFilter::predict(double T, const Eigen::Vector3d& dp, const Eigen::Vec
   P_ = F * P_ * F.transpose() + Q;
 }
 
-void MotionFilter::update(const Eigen::Vector3d& position, const Eigen::Matrix3d& covariance) {
+void MotionFilter::update(const Eigen::Vector3d& position, const Eigen::Matrix3d& covariance,
+                          const std::vector<Eigen::Vector3d>& held) {
   Eigen::Matrix<double, 3, 9> H = Eigen::Matrix<double, 3, 9>::Zero();
   H.leftCols<3>().setIdentity();
   const Eigen::Matrix3d S = H * P_ * H.transpose() + covariance;
-  const Eigen::Matrix<double, 9, 3> K = P_ * H.transpose() * S.inverse();
+  Eigen::Matrix<double, 9, 3> K = P_ * H.transpose() * S.inverse();
+  if (!held.empty()) {
+    // Projector off the held directions (orthonormalised), applied to p, v and c alike.
+    Eigen::Matrix3d Pi = Eigen::Matrix3d::Identity();
+    std::vector<Eigen::Vector3d> basis;
+    for (Eigen::Vector3d u : held) {
+      for (const auto& b : basis) u -= u.dot(b) * b;
+      if (u.norm() < 1e-6) continue;
+      basis.push_back(u.normalized());
+      Pi -= basis.back() * basis.back().transpose();
+    }
+    for (int b = 0; b < 3; ++b) K.middleRows<3>(3 * b) = Pi * K.middleRows<3>(3 * b);
+  }
   x_ += K * (position - x_.head<3>());
   const Matrix9d I_KH = Matrix9d::Identity() - K * H;
   P_ = I_KH * P_ * I_KH.transpose() + K * covariance * K.transpose();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -136,6 +137,7 @@ const OdometryFrame& Odometry::process(const PointCloud& frame, double t) {
   tw.angular = w_frame;
   tw.linear = R_pred.transpose() * filter_->velocity();
   double t_mid = t;
+  std::optional<Eigen::Matrix3d> R_stamp_mid;  // from the gyro track, when there is one
   if (config_.deskew && !times.empty()) {
     const auto [lo, hi] = std::minmax_element(times.begin(), times.end());
     t_mid = 0.5 * (*lo + *hi);
@@ -145,6 +147,7 @@ const OdometryFrame& Odometry::process(const PointCloud& frame, double t) {
           integrate_rotation(imu_, *lo, std::max(*hi, *lo + 1e-3), gyro_bias_);
       tw.angular = log_so3(track.R.back().toRotationMatrix()) / (track.t.back() - track.t.front());
       pts = deskew(pts, times, t_mid, track, tw.linear);
+      R_stamp_mid = (track.at(t).conjugate() * track.at(t_mid)).toRotationMatrix();
     } else {
       pts = deskew(pts, times, t_mid, tw);
     }
@@ -156,7 +159,10 @@ const OdometryFrame& Odometry::process(const PointCloud& frame, double t) {
   std::vector<Eigen::Vector3d> src = voxelize(map_pts, config_.source_voxel_ratio * v);
   out.points = src.size();
   // Poses at the points' reference time (mid) and at the frame's timestamp.
-  const Eigen::Isometry3d mid_from_stamp = twist_exp(tw, t_mid - t);
+  // The gyro track also turns the pose at the points' time into the stamp's: under
+  // vibration the mean rate of the sweep misses the turn to its middle by tenths of a degree.
+  Eigen::Isometry3d mid_from_stamp = twist_exp(tw, t_mid - t);
+  if (R_stamp_mid) mid_from_stamp.linear() = *R_stamp_mid;
   const Eigen::Isometry3d stamp_from_mid = mid_from_stamp.inverse();
   // 4. Registration.
   Eigen::Isometry3d T = T_pred;
@@ -176,7 +182,8 @@ const OdometryFrame& Odometry::process(const PointCloud& frame, double t) {
       const Eigen::Matrix3d cov = config_.measurement_inflation *
                                   translation_covariance(reg.information_at_prediction, sigma,
                                                          reg.held, config_.weak_variance);
-      filter_->update(T_reg.translation(), cov);
+      filter_->update(T_reg.translation(), cov,
+                      weak_translations(reg.information_at_prediction, reg.held));
       T.linear() = T_reg.linear();
       T.translation() = filter_->position();
     }

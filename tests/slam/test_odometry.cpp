@@ -70,6 +70,23 @@ TEST(Odometry, TracksCurvedDriftWithImu) {
   EXPECT_LT(o.degenerate_share, 0.1);
 }
 
+TEST(Odometry, PoseAtTheStampFollowsVibrationWithImu) {
+  // The vehicle shakes at 3 Hz (0.5 deg): between the sweep's start (the stamp) and its
+  // middle (where the points are registered) the turn is not the sweep's mean rate, and the
+  // gyro track gives it. Rotation error at each stamp against the truth:
+  const Outcome o = run_odometry(curved(), true);
+  std::vector<double> err;
+  const Eigen::Isometry3d g0 = curved().trajectory.at(o.frames.front().t).isometry();
+  for (const auto& f : o.frames) {
+    const Eigen::Matrix3d truth = (g0.inverse() * curved().trajectory.at(f.t).isometry()).linear();
+    err.push_back(Eigen::AngleAxisd(truth.transpose() * f.T_odom_sensor.linear()).angle());
+  }
+  std::sort(err.begin(), err.end());
+  const double p95 = err[err.size() * 95 / 100] * 180 / M_PI;
+  std::printf("rotation error at the stamps, p95: %.3f deg\n", p95);
+  EXPECT_LT(p95, 0.15);  // measured 0.105 deg; 0.182 deg from the sweep's mean rate
+}
+
 TEST(Odometry, FlagsStraightFeaturelessDriftAlongItsAxis) {
   const Outcome o = run_odometry(straight(), true, short_range());
   EXPECT_GT(o.degenerate_share, 0.4);
@@ -98,11 +115,10 @@ TEST(Odometry, FlagsStraightFeaturelessDriftAlongItsAxis) {
   const double error = est_x(s.last_frame) - est_x(s.first_frame) - advance;
   std::printf("straight drift with IMU: along-axis error %.2f m over a %.1f m stretch\n", error,
               advance);
-  // Measured: 1.47 m over this 45 m stretch (3.3%). Issue 9
-  // asks for 2%; with 30 m returns the LiDAR's pitch drifts by ~0.2 deg over the stretch
-  // and gravity leaks along the axis through it, so the bound here is 5%.
+  // Issue 9 asks for 2%. Measured: 0.04 m over this 45 m stretch; 1.47 m (3.3%) while the
+  // filter's update could still slide along a slightly tilted weak direction.
   EXPECT_GT(advance, 30.0);
-  EXPECT_LT(std::abs(error), 0.05 * advance);
+  EXPECT_LT(std::abs(error), 0.02 * advance);
   EXPECT_LT(o.final_error.tail<2>().norm(), 0.3);
 }
 

@@ -56,4 +56,9 @@ Eigen::Matrix<double, Eigen::Dynamic, 6> weak_rows(const registration::Informati
 Eigen::Matrix3d translation_covariance(const registration::Information& info, double sigma,
                                        const std::vector<int>& weak, double weak_variance);
 
+/// Unit translation parts of the weak eigenvectors `weak` of `info` (odometry frame); a weak
+/// direction that is a pure rotation has none.
+std::vector<Eigen::Vector3d> weak_translations(const registration::Information& info,
+                                               const std::vector<int>& weak);
+
 }  // namespace adit::slam

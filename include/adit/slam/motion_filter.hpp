@@ -9,6 +9,7 @@
 // (constant velocity, or the integrated IMU) instead of sliding with the scan matcher.
 
 #include <Eigen/Core>
+#include <vector>
 
 namespace adit::slam {
 
@@ -29,8 +30,12 @@ class MotionFilter {
 
   /// Predicts over T seconds; dp, dv: the IMU's increments (zero without IMU).
   void predict(double T, const Eigen::Vector3d& dp, const Eigen::Vector3d& dv);
-  /// Updates with a measured position and its covariance (m^2).
-  void update(const Eigen::Vector3d& position, const Eigen::Matrix3d& covariance);
+  /// Updates with a measured position and its covariance (m^2). Along `held` (unit
+  /// directions the measurement does not constrain) the state keeps its prediction: the gain
+  /// is projected off them, so a precise measurement across a slightly tilted weak direction
+  /// cannot slide the position along it.
+  void update(const Eigen::Vector3d& position, const Eigen::Matrix3d& covariance,
+              const std::vector<Eigen::Vector3d>& held = {});
 
   Eigen::Vector3d position() const { return x_.head<3>(); }
   Eigen::Vector3d velocity() const { return x_.segment<3>(3); }
