@@ -32,6 +32,12 @@ inline const std::map<std::string, Setter>& config_setters() {
       {"max_fine_hypotheses", set(&C::max_fine_hypotheses)},
       {"fine_score_ratio", set(&C::fine_score_ratio)},
       {"search_elsewhere", set(&C::search_elsewhere)},
+      {"free_space.voxel", [](C& c, double v) { c.verification.free_space.voxel = v; }},
+      {"slide_probe",  // 0: off; d > 0: probe at d and 3d metres
+       [](C& c, double v) {
+         c.slide_probe_m.clear();
+         if (v > 0) c.slide_probe_m = {v, 3 * v};
+       }},
       {"elsewhere_share", set(&C::elsewhere_share)},
       {"matching.k", [](C& c, double v) { c.matching.k = static_cast<int>(v); }},
       {"matching.checks", [](C& c, double v) { c.matching.checks = static_cast<int>(v); }},

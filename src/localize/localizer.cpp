@@ -111,6 +111,25 @@ std::vector<registration::Hypothesis> search_elsewhere(const detail::PreparedSca
   return registration::ransac(q.coarse, map, elsewhere, rc2).hypotheses;
 }
 
+// Start poses for the slide probe: the best pose shifted by +-d along each weak direction
+// of its fit that is mostly a translation (target axes).
+std::vector<Eigen::Isometry3d> slide_starts(const Eigen::Isometry3d& T_best,
+                                            const registration::Information& info,
+                                            const std::vector<double>& distances) {
+  std::vector<Eigen::Isometry3d> out;
+  for (int i : info.weak_directions) {
+    const Eigen::Vector3d u = info.eigenvectors.col(i).head<3>();
+    if (u.norm() < 0.7) continue;  // a rotation: no slide to probe
+    for (double d : distances)
+      for (double sign : {1.0, -1.0}) {
+        Eigen::Isometry3d T = T_best;
+        T.translation() += sign * d * u.normalized();
+        out.push_back(T);
+      }
+  }
+  return out;
+}
+
 struct Refined {
   Hypothesis h;
   registration::IcpResult icp;
@@ -255,7 +274,7 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
     if (out_of_time()) break;
   }
   stage("icp_fine");
-  for (auto& x : refined) {
+  auto verify_fine = [&](Refined& x) {
     const Verification v = verify(q.fine, q.fine_normals, x, cfg.verification);
     x.h.T_map_scan = x.icp.T_target_source;
     x.h.score = v.score;
@@ -263,18 +282,38 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
     x.h.inlier_rmse_m = v.rmse;
     x.h.inliers = v.supported;
     x.h.free_space_violation = v.violation;
-  }
-  std::stable_sort(refined.begin(), refined.end(),
-                   [](const Refined& a, const Refined& b) { return a.h.score > b.h.score; });
-  if (!refined.empty() && q.fine_icp.size() < q.fine.size()) {
-    // The best pose's information and residual over the whole fine cloud, not the subset.
+  };
+  auto by_score = [](const Refined& a, const Refined& b) { return a.h.score > b.h.score; };
+  for (auto& x : refined) verify_fine(x);
+  std::stable_sort(refined.begin(), refined.end(), by_score);
+  // The best pose's information and residual over the whole fine cloud, not the subset.
+  auto full_information = [&](Refined& x) {
+    if (q.fine_icp.size() >= q.fine.size()) return;
     registration::IcpConfig evaluate_only = ic;
     evaluate_only.max_iterations = 0;
-    auto& best = refined.front().icp;
     const auto full = registration::align_icp(q.fine, map.point_index(), impl_->normals,
-                                              best.T_target_source, evaluate_only);
-    best.information = full.information;
-    best.inlier_rmse = full.inlier_rmse;
+                                              x.icp.T_target_source, evaluate_only);
+    x.icp.information = full.information;
+    x.icp.inlier_rmse = full.inlier_rmse;
+  };
+  if (!refined.empty()) full_information(refined.front());
+  // A best fit weak along the drift may have a slid competitor RANSAC never proposed (its
+  // ICP counts as verification).
+  if (!refined.empty() && !out_of_time()) {
+    const auto starts = slide_starts(refined.front().icp.T_target_source,
+                                     refined.front().icp.information, cfg.slide_probe_m);
+    registration::IcpConfig probe = ic;  // across the drift only: a few iterations settle it
+    probe.max_iterations = cfg.icp_coarse_iterations;
+    for (const auto& T0 : starts) {
+      Refined x;
+      x.icp = registration::align_icp(q.fine_icp, map.point_index(), impl_->normals, T0, probe);
+      if (is_duplicate(refined, x.icp.T_target_source)) continue;  // pulled back: held
+      verify_fine(x);
+      refined.push_back(std::move(x));
+    }
+    const Eigen::Isometry3d before = refined.front().icp.T_target_source;
+    std::stable_sort(refined.begin(), refined.end(), by_score);
+    if (!refined.front().icp.T_target_source.isApprox(before)) full_information(refined.front());
   }
   stage("verification");
 

@@ -3,6 +3,8 @@
 // the map package's build parameters when it records them (FPFH depends on density:
 // query features must be computed at the map's voxel size).
 
+#include <vector>
+
 #include "adit/localize/verdict.hpp"
 #include "adit/localize/verification.hpp"
 #include "adit/registration/downsample.hpp"
@@ -112,6 +114,14 @@ struct LocalizerConfig {
     c.normal_angle_deg = 45.0;
     return c;
   }();
+  /// A best fit weak along a direction (a featureless drift's axis) is refined again from
+  /// poses shifted this far (m) both ways along it; a shift that ICP does not pull back is a
+  /// slid competitor and joins the hypotheses, so the verdict can weigh it. RANSAC need not
+  /// find one: with 5% stray points in the scan, straight-drift scans had a single
+  /// hypothesis, 36-101 m off, and were localized. Those four became ambiguous; over 108
+  /// sections with 5% outliers, gravity-aligned, answers localized > 1 m off fell 17 -> 13
+  /// (the rest are twins whose true copy no search finds). Costs ~50 ms p50 where it runs.
+  std::vector<double> slide_probe_m = {2.5, 7.5};
   /// Hypotheses closer than this after ICP are one (m, deg).
   double merge_translation = 0.5;
   double merge_rotation_deg = 5.0;
