@@ -6,14 +6,11 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <memory>
 #include <random>
 
 #include "adit/localize/localizer.hpp"
 #include "adit/localize/localizer_config.hpp"
-#include "adit/map/build.hpp"
-#include "adit/map/package.hpp"
+#include "synthetic_package.hpp"
 
 using namespace adit;
 
@@ -46,11 +43,8 @@ TEST(SlideProbe, AWeakFitWithOneHypothesisGetsItsSlidCompetitor) {
   PointCloud map_cloud;
   map_cloud.origin = kGridOrigin;
   for (const auto& p : drift) map_cloud.points.push_back(p.cast<float>());
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("adit-slide-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  map::write_package(dir / "drift.adm", map::build_map(map_cloud, Trajectory{}, "EPSG:5186"));
-  const auto package = std::make_shared<const map::MapPackage>(dir / "drift.adm");
+  const test::SyntheticPackage packed(map_cloud, "slide");
+  const auto& package = packed.package();
 
   // 20 m of the drift's middle.
   const Eigen::Vector3d centre(40.0, 0.0, 1.5);
@@ -79,5 +73,4 @@ TEST(SlideProbe, AWeakFitWithOneHypothesisGetsItsSlidCompetitor) {
     EXPECT_EQ(r.reason, localize::Reason::ambiguous);
     EXPECT_GT(r.ambiguity_ratio, 0.85);
   }
-  std::filesystem::remove_all(dir);
 }

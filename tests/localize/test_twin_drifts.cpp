@@ -11,8 +11,7 @@
 
 #include "adit/localize/localizer.hpp"
 #include "adit/localize/localizer_config.hpp"
-#include "adit/map/build.hpp"
-#include "adit/map/package.hpp"
+#include "synthetic_package.hpp"
 
 using namespace adit;
 
@@ -56,11 +55,8 @@ TEST(TwinDrifts, AScanOfOneCopyIsAmbiguousWithBothPlacesListed) {
     map_cloud.points.push_back(p.cast<float>());
     map_cloud.points.push_back((p + kTwinOffset).cast<float>());
   }
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("adit-twins-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  map::write_package(dir / "twins.adm", map::build_map(map_cloud, Trajectory{}, "EPSG:5186"));
-  const auto package = std::make_shared<const map::MapPackage>(dir / "twins.adm");
+  const test::SyntheticPackage packed(map_cloud, "twins");
+  const auto& package = packed.package();
 
   // The scan: the first copy within 10 m of x = 32 (the stub and the niche's end), seen
   // from a frame turned by 30 degrees.
@@ -99,5 +95,4 @@ TEST(TwinDrifts, AScanOfOneCopyIsAmbiguousWithBothPlacesListed) {
     EXPECT_EQ(r.reason, localize::Reason::ambiguous);
     EXPECT_TRUE(near_truth && near_twin) << "both copies must be among the hypotheses";
   }
-  std::filesystem::remove_all(dir);
 }
