@@ -5,8 +5,11 @@
 //   p' = p + v T + (dp_imu + c T^2 / 2),   v' = v + (dv_imu + c T),   c' = c.
 // Without an IMU the model is constant velocity (c and the IMU terms are zero). Each frame's
 // registration measures p with a covariance from its information matrix, huge along the
-// directions it held, so in a degenerate stretch the filter carries on with its own velocity
-// (constant velocity, or the integrated IMU) instead of sliding with the scan matcher.
+// directions it held, and the update's gain is projected off those directions (a fix that
+// is precise across a weak direction a few tenths of a degree off the filter's own would
+// otherwise slide p along it). So in a degenerate stretch the filter carries on with its
+// own velocity (constant velocity, or the integrated IMU) instead of sliding with the scan
+// matcher.
 
 #include <Eigen/Core>
 #include <vector>
