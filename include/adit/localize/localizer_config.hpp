@@ -120,7 +120,9 @@ struct LocalizerConfig {
   /// find one: with 5% stray points in the scan, straight-drift scans had a single
   /// hypothesis, 36-101 m off, and were localized. Those four became ambiguous; over 108
   /// sections with 5% outliers, gravity-aligned, answers localized > 1 m off fell 17 -> 13
-  /// (the rest are twins whose true copy no search finds). Costs ~50 ms p50 where it runs.
+  /// (the rest are twins whose true copy no search finds). On the twin and straight presets
+  /// p50 rose 56 ms (6-DoF) and 180 ms (gravity-aligned); it costs nothing where no fit is
+  /// weak.
   std::vector<double> slide_probe_m = {2.5, 7.5};
   /// Hypotheses closer than this after ICP are one (m, deg).
   double merge_translation = 0.5;
