@@ -14,8 +14,8 @@ namespace adit::localize {
 
 struct FreeSpaceConfig {
   /// m, edge of the occupancy voxels. Coarse voxels swell thin or small things in the map
-  /// (a vehicle that was parked there while it was mapped, pipes under the roof) into a halo
-  /// that rays grazing past them "cross". On twin_drifts seed 3 such a halo cost the true
+  /// (something there while it was mapped and gone by scan time, pipes under the roof) into
+  /// a halo that rays grazing past them "cross". On twin_drifts seed 3 such a halo cost the true
   /// pose of two ZEB scans 0.28-0.30 of their rays at 0.5 m (0.08-0.10 at 0.2 m; 0.00-0.08
   /// at the twin), and both were localized on the twin 40 m off. On 6 presets x 108
   /// sections (twin seeds 1-3, straight seed 2, intersection seed 1, curved seed 2; seeds
