@@ -51,6 +51,14 @@ inline const std::map<std::string, Setter>& config_setters() {
       {"ransac.vertical_tolerance", [](C& c, double v) { c.ransac.vertical_tolerance = v; }},
       {"ransac.candidate_ratio", [](C& c, double v) { c.ransac.candidate_ratio = v; }},
       {"ransac.inlier_distance", [](C& c, double v) { c.ransac.inlier_distance = v; }},
+      {"drift_search", [](C& c, double v) { c.drift_search.enabled = v != 0; }},
+      {"drift_search.roll_steps",
+       [](C& c, double v) { c.drift_search.roll_steps = static_cast<int>(v); }},
+      {"drift_search.max_hypotheses",
+       [](C& c, double v) { c.drift_search.max_hypotheses = static_cast<int>(v); }},
+      {"drift_search.place_spacing", [](C& c, double v) { c.drift_search.place_spacing = v; }},
+      {"drift_search.hit_voxel", [](C& c, double v) { c.drift_search.hit_voxel = v; }},
+      {"drift_search.refine_distance", [](C& c, double v) { c.drift_search.refine_distance = v; }},
       {"verdict.ambiguity_ratio", [](C& c, double v) { c.verdict.ambiguity_ratio = v; }},
   };
   return setters;

@@ -30,9 +30,7 @@ int nearest_origin(const RayOrigins& o, const Eigen::Vector3f& p) {
 
 OccupancyGrid::OccupancyGrid(const registration::Points& map_points, double voxel) : voxel_(voxel) {
   keys_.reserve(map_points.size());
-  for (const auto& p : map_points) keys_.push_back(key(p.cast<double>()));
-  std::sort(keys_.begin(), keys_.end());
-  keys_.erase(std::unique(keys_.begin(), keys_.end()), keys_.end());
+  for (const auto& p : map_points) keys_.insert(key(p.cast<double>()));
 }
 
 std::uint64_t OccupancyGrid::key(const Eigen::Vector3d& p) const {
@@ -44,7 +42,7 @@ std::uint64_t OccupancyGrid::key(const Eigen::Vector3d& p) const {
 }
 
 bool OccupancyGrid::occupied(const Eigen::Vector3d& p) const {
-  return std::binary_search(keys_.begin(), keys_.end(), key(p));
+  return keys_.contains(key(p));
 }
 
 double free_space_violation(const registration::Points& scan, const registration::Normals& normals,

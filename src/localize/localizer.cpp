@@ -10,6 +10,7 @@
 #include "adit/map/package.hpp"
 #include "adit/registration/parallel.hpp"
 #include "map_region.hpp"
+#include "refinement.hpp"
 #include "scan_preparation.hpp"
 
 namespace adit::localize {
@@ -21,6 +22,8 @@ struct Localizer::Impl {
   LocalizerConfig config;
   registration::Normals normals;  // copied once: the algorithms take std::vector
   OccupancyGrid occupancy;
+  std::vector<DriftAxis> drift_places;  // see drift_search.hpp
+  OccupancyGrid drift_surface;
 
   // The package builds the FPFH index once at load; the Localizer only queries it.
   const registration::FeatureIndex& features() const { return map->feature_index(); }
@@ -29,7 +32,11 @@ struct Localizer::Impl {
       : map(std::move(m)),
         config(c),
         normals(map->normals().begin(), map->normals().end()),
-        occupancy(map->point_index().points(), c.verification.free_space.voxel) {}
+        occupancy(map->point_index().points(), c.verification.free_space.voxel) {
+    if (!config.drift_search.enabled) return;
+    drift_places = localize::drift_places(map->point_index(), normals, config.drift_search);
+    drift_surface = OccupancyGrid(map->point_index().points(), config.drift_search.hit_voxel);
+  }
 };
 
 namespace {
@@ -60,12 +67,6 @@ void adopt_build_parameters(const map::MapPackage& map, LocalizerConfig& c) {
 double tilt_deg(const Eigen::Isometry3d& T) {
   const double c = std::clamp((T.linear() * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0);
   return std::acos(c) * 180.0 / M_PI;
-}
-
-bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double t, double r_deg) {
-  const double dt = (a.translation() - b.translation()).norm();
-  const double dr = Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle() * 180 / M_PI;
-  return dt < t && dr < r_deg;
 }
 
 // The valid descriptors to match: all, or when there are more than `cap`, every k-th of them
@@ -111,29 +112,7 @@ std::vector<registration::Hypothesis> search_elsewhere(const detail::PreparedSca
   return registration::ransac(q.coarse, map, elsewhere, rc2).hypotheses;
 }
 
-// Start poses for the slide probe: the best pose shifted by +-d along each weak direction
-// of its fit that is mostly a translation (target axes).
-std::vector<Eigen::Isometry3d> slide_starts(const Eigen::Isometry3d& T_best,
-                                            const registration::Information& info,
-                                            const std::vector<double>& distances) {
-  std::vector<Eigen::Isometry3d> out;
-  for (int i : info.weak_directions) {
-    const Eigen::Vector3d u = info.eigenvectors.col(i).head<3>();
-    if (u.norm() < 0.7) continue;  // a rotation: no slide to probe
-    for (double d : distances)
-      for (double sign : {1.0, -1.0}) {
-        Eigen::Isometry3d T = T_best;
-        T.translation() += sign * d * u.normalized();
-        out.push_back(T);
-      }
-  }
-  return out;
-}
-
-struct Refined {
-  Hypothesis h;
-  registration::IcpResult icp;
-};
+using detail::Refined;
 
 }  // namespace
 
@@ -218,112 +197,24 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
   stage("ransac");
   if (out_of_time()) return finish(Reason::timeout, "timed out after RANSAC");
 
-  // 4. ICP on each, coarse to fine. The coarse stage runs on every hypothesis; those that
-  // converge together merge, the rest are scored cheaply on the coarse cloud, and only the
-  // best few go on to the fine stage and the full verification.
-  auto is_duplicate = [&](const std::vector<Refined>& done, const Eigen::Isometry3d& T) {
-    return std::any_of(done.begin(), done.end(), [&](const Refined& o) {
-      return same_pose(o.icp.T_target_source, T, cfg.merge_translation, cfg.merge_rotation_deg);
-    });
-  };
-  auto verify = [&](const Points& pts, const registration::Normals& nrm, const Refined& x,
-                    const VerificationConfig& vc) {
-    return verify_hypothesis(pts, nrm, q.origins, x.icp.T_target_source, map.point_index(),
-                             impl_->normals, impl_->occupancy, vc);
-  };
-  registration::IcpConfig ic = cfg.icp;
-  ic.max_correspondence_distance = cfg.icp_coarse_distance;
-  ic.max_iterations = cfg.icp_coarse_iterations;
-  // One hypothesis per thread (each ICP single-threaded), merged in RANSAC's order.
-  std::vector<Refined> coarse_icp(coarse.hypotheses.size());
-  registration::detail::parallel_chunks(
-      static_cast<int>(coarse_icp.size()), std::max(1, ic.num_threads), [&](int i) {
-        registration::IcpConfig one = ic;
-        one.num_threads = 1;
-        coarse_icp[static_cast<std::size_t>(i)].icp = registration::align_icp(
-            q.coarse_icp, map.point_index(), impl_->normals,
-            coarse.hypotheses[static_cast<std::size_t>(i)].T_target_source, one);
-      });
-  std::vector<Refined> candidates;
-  for (auto& x : coarse_icp) {
-    if (is_duplicate(candidates, x.icp.T_target_source)) continue;
-    candidates.push_back(std::move(x));
-  }
-  registration::detail::parallel_chunks(
-      static_cast<int>(candidates.size()), std::max(1, ic.num_threads), [&](int i) {
-        Refined& x = candidates[static_cast<std::size_t>(i)];
-        x.h.score = verify(q.coarse, q.coarse_normals, x, cfg.coarse_verification).score;
-      });
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const Refined& a, const Refined& b) { return a.h.score > b.h.score; });
-  stage("icp_coarse");
-  if (out_of_time()) return finish(Reason::timeout, "timed out after coarse ICP");
-
-  ic.max_correspondence_distance = cfg.icp_fine_distance;
-  ic.max_iterations = cfg.icp.max_iterations;
-  std::vector<Refined> refined;
-  const double coarse_best = candidates.empty() ? 0.0 : candidates.front().h.score;
-  for (auto& c : candidates) {
-    if (static_cast<int>(refined.size()) >= cfg.max_fine_hypotheses) break;
-    if (c.h.score < cfg.fine_score_ratio * coarse_best) break;
-    Refined x;
-    x.icp = registration::align_icp(q.fine_icp, map.point_index(), impl_->normals,
-                                    c.icp.T_target_source, ic);
-    if (is_duplicate(refined, x.icp.T_target_source)) continue;
-    refined.push_back(std::move(x));
-    if (out_of_time()) break;
-  }
-  stage("icp_fine");
-  auto verify_fine = [&](Refined& x) {
-    const Verification v = verify(q.fine, q.fine_normals, x, cfg.verification);
-    x.h.T_map_scan = x.icp.T_target_source;
-    x.h.score = v.score;
-    x.h.fitness = v.support;
-    x.h.inlier_rmse_m = v.rmse;
-    x.h.inliers = v.supported;
-    x.h.free_space_violation = v.violation;
-  };
-  auto by_score = [](const Refined& a, const Refined& b) { return a.h.score > b.h.score; };
-  for (auto& x : refined) verify_fine(x);
-  std::stable_sort(refined.begin(), refined.end(), by_score);
-  // The best pose's information and residual over the whole fine cloud, not the subset.
-  auto full_information = [&](Refined& x) {
-    if (q.fine_icp.size() >= q.fine.size()) return;
-    registration::IcpConfig evaluate_only = ic;
-    evaluate_only.max_iterations = 0;
-    const auto full = registration::align_icp(q.fine, map.point_index(), impl_->normals,
-                                              x.icp.T_target_source, evaluate_only);
-    x.icp.information = full.information;
-    x.icp.inlier_rmse = full.inlier_rmse;
-  };
-  if (!refined.empty()) full_information(refined.front());
-  // A best fit weak along the drift may have a slid competitor RANSAC never proposed (its
-  // ICP counts as verification).
-  if (!refined.empty() && !out_of_time()) {
-    const auto starts = slide_starts(refined.front().icp.T_target_source,
-                                     refined.front().icp.information, cfg.slide_probe_m);
-    registration::IcpConfig probe = ic;  // across the drift only: a few iterations settle it
-    probe.max_iterations = cfg.icp_coarse_iterations;
-    for (const auto& T0 : starts) {
-      Refined x;
-      x.icp = registration::align_icp(q.fine_icp, map.point_index(), impl_->normals, T0, probe);
-      if (is_duplicate(refined, x.icp.T_target_source)) continue;  // pulled back: held
-      verify_fine(x);
-      refined.push_back(std::move(x));
-    }
-    const Eigen::Isometry3d before = refined.front().icp.T_target_source;
-    std::stable_sort(refined.begin(), refined.end(), by_score);
-    if (!refined.front().icp.T_target_source.isApprox(before)) full_information(refined.front());
-  }
-  stage("verification");
+  // 4. ICP on each, coarse to fine, and verification.
+  const detail::MapSurface surface{map.point_index(), impl_->normals, impl_->occupancy};
+  const detail::RefineHooks hooks{[&](const char* name) { stage(name); }, out_of_time};
+  detail::Refinement first = detail::refine(q, coarse.hypotheses, surface, cfg, hooks);
+  if (first.timed_out) return finish(Reason::timeout, "timed out after coarse ICP");
+  std::vector<Refined> refined = std::move(first.candidates);
 
   // A levelled scan's true pose stays level through 6-DoF ICP; a hypothesis that tilts is a
   // wrong one and is dropped. Only when every candidate tilts was the claim itself false.
+  auto drop_tilted = [&](std::vector<Refined>& v) {
+    if (options.gravity_aligned)
+      std::erase_if(v, [&](const Refined& x) {
+        return tilt_deg(x.icp.T_target_source) > cfg.max_gravity_tilt_deg;
+      });
+  };
   if (options.gravity_aligned && !refined.empty()) {
     const double best_tilt = tilt_deg(refined.front().icp.T_target_source);
-    std::erase_if(refined, [&](const Refined& x) {
-      return tilt_deg(x.icp.T_target_source) > cfg.max_gravity_tilt_deg;
-    });
+    drop_tilted(refined);
     if (refined.empty())
       throw UnusableInput(
           "gravity_aligned was claimed, but every fit tilts the scan (the best by " +
@@ -332,17 +223,45 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
   }
 
   // 5. Verdict.
-  VerdictInput vin;
-  for (const auto& x : refined) vin.hypotheses.push_back(x.h);
-  if (!refined.empty()) {
-    vin.information = refined.front().icp.information;
-    vin.sigma = std::max(refined.front().icp.inlier_rmse, 0.01);
+  auto judge = [&] {
+    VerdictInput vin;
+    for (const auto& x : refined) vin.hypotheses.push_back(x.h);
+    if (!refined.empty()) {
+      vin.information = refined.front().icp.information;
+      vin.sigma = std::max(refined.front().icp.inlier_rmse, 0.01);
+    }
+    vin.points_per_cell = q.points_per_cell;
+    vin.verification_distance = cfg.verification.distance;
+    vin.tolerance_m = options.tolerance_m;
+    vin.tolerance_deg = options.tolerance_deg;
+    return decide(vin, cfg.verdict);
+  };
+  Verdict verdict = judge();
+
+  // Nothing found fits: the descriptors may have missed a plain drift. Candidates placed
+  // along the map's drifts get the same refinement and verdict.
+  if (verdict.reason == Reason::no_overlap && cfg.drift_search.enabled &&
+      !impl_->drift_places.empty() && !out_of_time()) {
+    std::vector<DriftAxis> places;
+    for (const auto& p : impl_->drift_places)
+      if (region.contains(p.centre.cast<float>())) places.push_back(p);
+    DriftQuery rq{q.coarse, q.coarse_normals, q.coarse_icp, q.centroid.cast<float>(), {}};
+    if (!q.origins.positions.empty())
+      rq.sensor = q.origins.positions[q.origins.positions.size() / 2];
+    const DriftMap rm{places, map.point_index(), impl_->normals, impl_->drift_surface};
+    std::vector<registration::Hypothesis> along;
+    for (const auto& T : drift_hypotheses(rq, rm, options.gravity_aligned, cfg.drift_search)) {
+      along.emplace_back();
+      along.back().T_target_source = T;
+    }
+    stage("drift_search");
+    detail::Refinement second =
+        detail::refine(q, along, surface, cfg, {[](const char*) {}, out_of_time});
+    drop_tilted(second.candidates);
+    detail::merge(refined, std::move(second.candidates), q, surface, cfg);
+    verdict = judge();
+    stage("drift_refine");
   }
-  vin.points_per_cell = q.points_per_cell;
-  vin.verification_distance = cfg.verification.distance;
-  vin.tolerance_m = options.tolerance_m;
-  vin.tolerance_deg = options.tolerance_deg;
-  const Verdict verdict = decide(vin, cfg.verdict);
   r.localized = verdict.localized;
   r.reason = verdict.reason;
   r.detail = verdict.detail;

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <unordered_set>
 #include <vector>
 
 #include "adit/registration/types.hpp"
@@ -45,7 +46,7 @@ class OccupancyGrid {
  private:
   std::uint64_t key(const Eigen::Vector3d& p) const;
   double voxel_ = 0.5;
-  std::vector<std::uint64_t> keys_;  ///< sorted
+  std::unordered_set<std::uint64_t> keys_;
 };
 
 /// A sensor position for each scan point, in the scan's frame.

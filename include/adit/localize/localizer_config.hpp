@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "adit/localize/drift_search.hpp"
 #include "adit/localize/verdict.hpp"
 #include "adit/localize/verification.hpp"
 #include "adit/registration/downsample.hpp"
@@ -75,6 +76,8 @@ struct LocalizerConfig {
   double elsewhere_margin = 5.0;
   int elsewhere_hypotheses = 4;
   double elsewhere_share = 0.4;
+  /// When nothing found fits, candidates placed along the map's drifts (drift_search.hpp).
+  DriftSearchConfig drift_search;
   /// ICP in stages of shrinking correspondence distance (m).
   double icp_coarse_distance = 1.0;
   int icp_coarse_iterations = 15;  ///< coarse ICP runs on every hypothesis: kept short

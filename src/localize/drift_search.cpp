@@ -1,0 +1,199 @@
+#include "adit/localize/drift_search.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "adit/registration/downsample.hpp"
+#include "adit/registration/icp.hpp"
+#include "adit/registration/parallel.hpp"
+
+namespace adit::localize {
+
+namespace {
+
+struct Candidate {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  int hits = 0;
+};
+
+// The rotation taking unit vector a onto unit vector b (any, when they are opposite).
+Eigen::Matrix3d rotation_onto(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return Eigen::Quaterniond::FromTwoVectors(a, b).toRotationMatrix();
+}
+
+// The yaw about z taking a's horizontal direction onto b's; nullopt when either is steep.
+std::optional<Eigen::Matrix3d> yaw_onto(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector2d ha = a.head<2>(), hb = b.head<2>();
+  if (ha.norm() < 0.5 || hb.norm() < 0.5) return std::nullopt;
+  const double yaw = std::atan2(hb.y(), hb.x()) - std::atan2(ha.y(), ha.x());
+  return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+// The turns that put the scan's axis on a place's axis: both ways along it and, for a
+// 6-DoF search, rolled about it; gravity-aligned, only yaw.
+std::vector<Eigen::Matrix3d> turns(const DriftAxis& scan, const DriftAxis& place,
+                                   bool gravity_aligned, int roll_steps) {
+  std::vector<Eigen::Matrix3d> out;
+  for (double sign : {1.0, -1.0}) {
+    const Eigen::Vector3d target = sign * place.axis;
+    if (gravity_aligned) {
+      if (auto R = yaw_onto(scan.axis, target)) out.push_back(*R);
+      continue;
+    }
+    const Eigen::Matrix3d R0 = rotation_onto(scan.axis, target);
+    for (int k = 0; k < roll_steps; ++k)
+      out.push_back(Eigen::AngleAxisd(2 * M_PI * k / roll_steps, target).toRotationMatrix() * R0);
+  }
+  return out;
+}
+
+bool same_place(const Candidate& a, const Candidate& b, const Eigen::Vector3d& anchor,
+                const DriftSearchConfig& c) {
+  const double dt = (a.T * anchor - b.T * anchor).norm();
+  const double dr = Eigen::AngleAxisd(a.T.linear().transpose() * b.T.linear()).angle();
+  return dt < c.distinct_translation && dr * 180 / M_PI < c.distinct_rotation_deg;
+}
+
+}  // namespace
+
+std::optional<DriftAxis> drift_axis(const registration::Points& points,
+                                    const registration::Normals& normals,
+                                    const std::vector<int>& near) {
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (int i : near) {
+    const Eigen::Vector3d m = normals[static_cast<std::size_t>(i)].cast<double>();
+    if (!m.allFinite()) continue;
+    scatter += m * m.transpose();
+    sum += points[static_cast<std::size_t>(i)].cast<double>();
+    ++n;
+  }
+  if (n < 10) return std::nullopt;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+  DriftAxis d;
+  d.centre = sum / n;
+  d.axis = eig.eigenvectors().col(0).normalized();
+  return d;
+}
+
+std::vector<DriftAxis> drift_places(const registration::PointIndex& map,
+                                    const registration::Normals& map_normals,
+                                    const DriftSearchConfig& config) {
+  // One start per cell of the map's surface: the point nearest the cell's centre.
+  registration::DownsampleConfig cells;
+  cells.voxel_size = static_cast<float>(config.place_spacing);
+  cells.isolated.enabled = false;
+  const auto& pts = map.points();
+  const registration::Points starts = registration::downsample(pts, cells).points;
+  // The centre of the drift around each start: the surface's centroid within the radius,
+  // recomputed around itself (a tube's centroid lies on its axis). One start per chunk, so
+  // the places never depend on the thread count.
+  std::vector<std::optional<DriftAxis>> centred(starts.size());
+  const float r = static_cast<float>(config.axis_radius);
+  registration::detail::parallel_chunks(static_cast<int>(starts.size()), config.threads,
+                                        [&](int i) {
+                                          std::vector<registration::Neighbor> nb;
+                                          std::vector<int> near;
+                                          Eigen::Vector3f c = starts[static_cast<std::size_t>(i)];
+                                          auto& d = centred[static_cast<std::size_t>(i)];
+                                          for (int it = 0; it < config.centre_iterations; ++it) {
+                                            map.radius(c, r, nb);
+                                            near.clear();
+                                            for (const auto& n : nb) near.push_back(n.index);
+                                            d = drift_axis(pts, map_normals, near);
+                                            if (!d) break;
+                                            c = d->centre.cast<float>();
+                                          }
+                                        });
+  std::vector<DriftAxis> out;
+  const double again = 0.5 * config.place_spacing;
+  for (const auto& d : centred)
+    if (d && std::none_of(out.begin(), out.end(), [&](const DriftAxis& o) {
+          return (o.centre - d->centre).norm() < again;
+        }))
+      out.push_back(*d);
+  return out;
+}
+
+std::vector<Eigen::Isometry3d> drift_hypotheses(const DriftQuery& query, const DriftMap& map,
+                                                bool gravity_aligned,
+                                                const DriftSearchConfig& config) {
+  const registration::Points& scan = query.points;
+  const std::vector<DriftAxis>& places = map.places;
+  if (scan.empty() || places.empty()) return {};
+  // The scan's place: its axis around the sensor, which sits inside the drift; without a
+  // trajectory, the drift's centre found from the point nearest the scan's centroid.
+  auto around = [&](const Eigen::Vector3f& c) {
+    std::vector<int> near;
+    const float r2 = static_cast<float>(config.axis_radius * config.axis_radius);
+    for (std::size_t i = 0; i < scan.size(); ++i)
+      if ((scan[i] - c).squaredNorm() <= r2) near.push_back(static_cast<int>(i));
+    return drift_axis(scan, query.normals, near);
+  };
+  std::optional<DriftAxis> own;
+  if (query.sensor) {
+    own = around(*query.sensor);
+    if (own) own->centre = query.sensor->cast<double>();
+  } else {
+    Eigen::Vector3f c = query.centroid;
+    c = *std::min_element(scan.begin(), scan.end(), [&](const auto& a, const auto& b) {
+      return (a - c).squaredNorm() < (b - c).squaredNorm();
+    });
+    for (int it = 0; it < config.centre_iterations; ++it) {
+      own = around(c);
+      if (!own) break;
+      c = own->centre.cast<float>();
+    }
+  }
+  if (!own) return {};
+  const Eigen::Vector3f anchor = own->centre.cast<float>();
+
+  std::vector<Eigen::Vector3d> probe;  // evenly strided over the whole scan
+  const std::size_t stride =
+      std::max<std::size_t>(1, scan.size() / static_cast<std::size_t>(config.score_points));
+  for (std::size_t i = 0; i < scan.size(); i += stride) probe.push_back(scan[i].cast<double>());
+
+  // Score every turn at every place (one place per chunk, so the order never depends on
+  // the thread count).
+  std::vector<std::vector<Candidate>> scored(places.size());
+  registration::detail::parallel_chunks(
+      static_cast<int>(places.size()), config.threads, [&](int p) {
+        const DriftAxis& place = places[static_cast<std::size_t>(p)];
+        for (const Eigen::Matrix3d& R : turns(*own, place, gravity_aligned, config.roll_steps)) {
+          Candidate c;
+          c.T.linear() = R;
+          c.T.translation() = place.centre - R * own->centre;
+          for (const auto& q : probe) c.hits += map.surface.occupied(c.T * q) ? 1 : 0;
+          scored[static_cast<std::size_t>(p)].push_back(c);
+        }
+      });
+  std::vector<Candidate> all;
+  for (auto& s : scored) all.insert(all.end(), s.begin(), s.end());
+  std::stable_sort(all.begin(), all.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.hits > b.hits; });
+
+  std::vector<Candidate> best;
+  const Eigen::Vector3d a = anchor.cast<double>();
+  for (const auto& c : all) {
+    if (static_cast<int>(best.size()) >= config.max_hypotheses) break;
+    if (std::none_of(best.begin(), best.end(),
+                     [&](const Candidate& b) { return same_place(b, c, a, config); }))
+      best.push_back(c);
+  }
+
+  std::vector<Eigen::Isometry3d> out(best.size());
+  registration::detail::parallel_chunks(static_cast<int>(best.size()), config.threads, [&](int i) {
+    registration::IcpConfig ic;
+    ic.max_correspondence_distance = config.refine_distance;
+    ic.max_iterations = config.refine_iterations;
+    out[static_cast<std::size_t>(i)] =
+        registration::align_icp(query.icp_points, map.index, map.normals,
+                                best[static_cast<std::size_t>(i)].T, ic)
+            .T_target_source;
+  });
+  return out;
+}
+
+}  // namespace adit::localize

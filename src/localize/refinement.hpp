@@ -1,0 +1,54 @@
+#pragma once
+// Coarse hypotheses to verified candidates (private to the Localizer): coarse ICP on each,
+// where those that converge together merge; a cheap score on the coarse cloud; fine ICP and
+// the full verification for the best few; and the slide probe on the best one.
+
+#include <functional>
+#include <vector>
+
+#include "adit/localize/free_space.hpp"
+#include "adit/localize/localizer.hpp"
+#include "adit/localize/localizer_config.hpp"
+#include "adit/registration/icp.hpp"
+#include "adit/registration/point_index.hpp"
+#include "adit/registration/ransac.hpp"
+#include "scan_preparation.hpp"
+
+namespace adit::localize::detail {
+
+struct Refined {
+  Hypothesis h;
+  registration::IcpResult icp;
+};
+
+/// What refinement reads of the map (map frame), built once per map.
+struct MapSurface {
+  const registration::PointIndex& index;
+  const registration::Normals& normals;
+  const OccupancyGrid& occupancy;
+};
+
+/// Calls back after each stage ("icp_coarse", "icp_fine", "verification") and asks whether
+/// the request is out of time.
+struct RefineHooks {
+  std::function<void(const char*)> stage = [](const char*) {};
+  std::function<bool()> out_of_time = [] { return false; };
+};
+
+struct Refinement {
+  std::vector<Refined> candidates;  ///< best verification score first
+  bool timed_out = false;           ///< stopped after coarse ICP (candidates empty)
+};
+
+/// Hypotheses closer than the config's merge distances are one.
+bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, const LocalizerConfig& c);
+
+Refinement refine(const PreparedScan& q, const std::vector<registration::Hypothesis>& hypotheses,
+                  const MapSurface& map, const LocalizerConfig& cfg, const RefineHooks& hooks);
+
+/// Adds `more` to `into` (those not the same pose as one there), best score first; the new
+/// best, if it changed, gets its information over the whole fine cloud.
+void merge(std::vector<Refined>& into, std::vector<Refined> more, const PreparedScan& q,
+           const MapSurface& map, const LocalizerConfig& cfg);
+
+}  // namespace adit::localize::detail
