@@ -58,6 +58,7 @@ inline const std::map<std::string, Setter>& config_setters() {
        [](C& c, double v) { c.drift_search.max_hypotheses = static_cast<int>(v); }},
       {"drift_search.place_spacing", [](C& c, double v) { c.drift_search.place_spacing = v; }},
       {"drift_search.hit_voxel", [](C& c, double v) { c.drift_search.hit_voxel = v; }},
+      {"drift_search.hit_normal_deg", [](C& c, double v) { c.drift_search.hit_normal_deg = v; }},
       {"drift_search.refine_distance", [](C& c, double v) { c.drift_search.refine_distance = v; }},
       {"verdict.ambiguity_ratio", [](C& c, double v) { c.verdict.ambiguity_ratio = v; }},
   };

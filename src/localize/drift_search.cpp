@@ -57,6 +57,21 @@ bool same_place(const Candidate& a, const Candidate& b, const Eigen::Vector3d& a
 
 }  // namespace
 
+SurfaceCells::SurfaceCells(const registration::Points& points, const registration::Normals& normals,
+                           double voxel)
+    : voxel_(voxel) {
+  for (std::size_t i = 0; i < points.size() && i < normals.size(); ++i)
+    if (normals[i].allFinite()) normals_[voxel_key(points[i].cast<double>(), voxel)] += normals[i];
+  for (auto& [key, n] : normals_)
+    if (n.norm() > 0) n.normalize();
+}
+
+bool SurfaceCells::agrees(const Eigen::Vector3d& p, const Eigen::Vector3d& n,
+                          double min_cos) const {
+  const auto it = normals_.find(voxel_key(p, voxel_));
+  return it != normals_.end() && it->second.cast<double>().dot(n) >= min_cos;
+}
+
 std::optional<DriftAxis> drift_axis(const registration::Points& points,
                                     const registration::Normals& normals,
                                     const std::vector<int>& near) {
@@ -117,14 +132,10 @@ std::vector<DriftAxis> drift_places(const registration::PointIndex& map,
   return out;
 }
 
-std::vector<Eigen::Isometry3d> drift_hypotheses(const DriftQuery& query, const DriftMap& map,
-                                                bool gravity_aligned,
-                                                const DriftSearchConfig& config) {
+// The scan's place: its axis around the sensor, which sits inside the drift; without a
+// trajectory, the drift's centre found from the point nearest the scan's centroid.
+std::optional<DriftAxis> scan_place(const DriftQuery& query, const DriftSearchConfig& config) {
   const registration::Points& scan = query.points;
-  const std::vector<DriftAxis>& places = map.places;
-  if (scan.empty() || places.empty()) return {};
-  // The scan's place: its axis around the sensor, which sits inside the drift; without a
-  // trajectory, the drift's centre found from the point nearest the scan's centroid.
   auto around = [&](const Eigen::Vector3f& c) {
     std::vector<int> near;
     const float r2 = static_cast<float>(config.axis_radius * config.axis_radius);
@@ -136,24 +147,37 @@ std::vector<Eigen::Isometry3d> drift_hypotheses(const DriftQuery& query, const D
   if (query.sensor) {
     own = around(*query.sensor);
     if (own) own->centre = query.sensor->cast<double>();
-  } else {
-    Eigen::Vector3f c = query.centroid;
-    c = *std::min_element(scan.begin(), scan.end(), [&](const auto& a, const auto& b) {
-      return (a - c).squaredNorm() < (b - c).squaredNorm();
-    });
-    for (int it = 0; it < config.centre_iterations; ++it) {
-      own = around(c);
-      if (!own) break;
-      c = own->centre.cast<float>();
-    }
+    return own;
   }
+  Eigen::Vector3f c =
+      *std::min_element(scan.begin(), scan.end(), [&](const auto& a, const auto& b) {
+        return (a - query.centroid).squaredNorm() < (b - query.centroid).squaredNorm();
+      });
+  for (int it = 0; it < config.centre_iterations; ++it) {
+    own = around(c);
+    if (!own) break;
+    c = own->centre.cast<float>();
+  }
+  return own;
+}
+
+std::vector<Eigen::Isometry3d> drift_hypotheses(const DriftQuery& query, const DriftMap& map,
+                                                bool gravity_aligned,
+                                                const DriftSearchConfig& config) {
+  const registration::Points& scan = query.points;
+  const std::vector<DriftAxis>& places = map.places;
+  if (scan.empty() || places.empty()) return {};
+  const std::optional<DriftAxis> own = scan_place(query, config);
   if (!own) return {};
   const Eigen::Vector3f anchor = own->centre.cast<float>();
 
-  std::vector<Eigen::Vector3d> probe;  // evenly strided over the whole scan
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> probe;  // evenly strided, with normals
   const std::size_t stride =
       std::max<std::size_t>(1, scan.size() / static_cast<std::size_t>(config.score_points));
-  for (std::size_t i = 0; i < scan.size(); i += stride) probe.push_back(scan[i].cast<double>());
+  for (std::size_t i = 0; i < scan.size(); i += stride)
+    if (query.normals[i].allFinite())
+      probe.emplace_back(scan[i].cast<double>(), query.normals[i].cast<double>());
+  const double min_cos = std::cos(config.hit_normal_deg * M_PI / 180);
 
   // Score every turn at every place (one place per chunk, so the order never depends on
   // the thread count).
@@ -165,7 +189,7 @@ std::vector<Eigen::Isometry3d> drift_hypotheses(const DriftQuery& query, const D
           Candidate c;
           c.T.linear() = R;
           c.T.translation() = place.centre - R * own->centre;
-          for (const auto& q : probe) c.hits += map.surface.occupied(c.T * q) ? 1 : 0;
+          for (const auto& [x, n] : probe) c.hits += map.surface.agrees(c.T * x, R * n, min_cos);
           scored[static_cast<std::size_t>(p)].push_back(c);
         }
       });
@@ -183,15 +207,17 @@ std::vector<Eigen::Isometry3d> drift_hypotheses(const DriftQuery& query, const D
       best.push_back(c);
   }
 
+  // Each refined in two stages of correspondence distance.
   std::vector<Eigen::Isometry3d> out(best.size());
   registration::detail::parallel_chunks(static_cast<int>(best.size()), config.threads, [&](int i) {
     registration::IcpConfig ic;
-    ic.max_correspondence_distance = config.refine_distance;
     ic.max_iterations = config.refine_iterations;
-    out[static_cast<std::size_t>(i)] =
-        registration::align_icp(query.icp_points, map.index, map.normals,
-                                best[static_cast<std::size_t>(i)].T, ic)
-            .T_target_source;
+    Eigen::Isometry3d& T = out[static_cast<std::size_t>(i)];
+    T = best[static_cast<std::size_t>(i)].T;
+    for (const double d : {config.refine_distance, 0.5 * config.refine_distance}) {
+      ic.max_correspondence_distance = d;
+      T = registration::align_icp(query.icp_points, map.index, map.normals, T, ic).T_target_source;
+    }
   });
   return out;
 }

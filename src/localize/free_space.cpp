@@ -30,19 +30,19 @@ int nearest_origin(const RayOrigins& o, const Eigen::Vector3f& p) {
 
 OccupancyGrid::OccupancyGrid(const registration::Points& map_points, double voxel) : voxel_(voxel) {
   keys_.reserve(map_points.size());
-  for (const auto& p : map_points) keys_.insert(key(p.cast<double>()));
+  for (const auto& p : map_points) keys_.insert(voxel_key(p.cast<double>(), voxel_));
 }
 
-std::uint64_t OccupancyGrid::key(const Eigen::Vector3d& p) const {
-  const auto c = [this](double v) {
-    return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(v / voxel_)), -kBias + 1,
+std::uint64_t voxel_key(const Eigen::Vector3d& p, double voxel) {
+  const auto c = [voxel](double v) {
+    return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(v / voxel)), -kBias + 1,
                                     kBias - 1);
   };
   return pack(c(p.x()), c(p.y()), c(p.z()));
 }
 
 bool OccupancyGrid::occupied(const Eigen::Vector3d& p) const {
-  return keys_.contains(key(p));
+  return keys_.contains(voxel_key(p, voxel_));
 }
 
 double free_space_violation(const registration::Points& scan, const registration::Normals& normals,

@@ -23,7 +23,7 @@ struct Localizer::Impl {
   registration::Normals normals;  // copied once: the algorithms take std::vector
   OccupancyGrid occupancy;
   std::vector<DriftAxis> drift_places;  // see drift_search.hpp
-  OccupancyGrid drift_surface;
+  SurfaceCells drift_surface;
 
   // The package builds the FPFH index once at load; the Localizer only queries it.
   const registration::FeatureIndex& features() const { return map->feature_index(); }
@@ -35,7 +35,8 @@ struct Localizer::Impl {
         occupancy(map->point_index().points(), c.verification.free_space.voxel) {
     if (!config.drift_search.enabled) return;
     drift_places = localize::drift_places(map->point_index(), normals, config.drift_search);
-    drift_surface = OccupancyGrid(map->point_index().points(), config.drift_search.hit_voxel);
+    drift_surface =
+        SurfaceCells(map->point_index().points(), normals, config.drift_search.hit_voxel);
   }
 };
 

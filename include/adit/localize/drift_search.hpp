@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 #include <optional>
 #include <span>
+#include <unordered_map>
 #include <vector>
 
 #include "adit/localize/free_space.hpp"
@@ -27,12 +28,28 @@ struct DriftSearchConfig {
   int roll_steps = 12;                ///< 6-DoF: turns about the axis tried (gravity-aligned: none)
   int score_points = 128;             ///< scan points counted per candidate (evenly strided)
   double hit_voxel = 1.0;             ///< m, cells of mapped surface a counted point must land in
-  int max_hypotheses = 16;            ///< best distinct candidates refined and returned
+  double hit_normal_deg = 45.0;       ///< ... facing as the point's normal does, within this
+  int max_hypotheses = 16;            ///< best distinct candidates, refined and returned
   double distinct_translation = 2.0;  ///< m; closer candidates are one
   double distinct_rotation_deg = 20.0;
-  double refine_distance = 2.0;  ///< m, ICP correspondence distance from a candidate
+  double refine_distance = 1.0;  ///< m, ICP correspondence distance from a candidate, then half
   int refine_iterations = 10;
   int threads = 2;
+};
+
+/// Cells of the map's surface with the mean normal of its points in each, built once;
+/// lookups are const and thread-safe.
+class SurfaceCells {
+ public:
+  SurfaceCells() = default;
+  SurfaceCells(const registration::Points& points, const registration::Normals& normals,
+               double voxel);
+  /// Whether p lands in a cell whose surface faces as n does (cosine at least min_cos).
+  bool agrees(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double min_cos) const;
+
+ private:
+  double voxel_ = 1.0;
+  std::unordered_map<std::uint64_t, Eigen::Vector3f> normals_;
 };
 
 /// A place in a drift: the centre of the surface around it and the drift's direction there.
@@ -69,7 +86,7 @@ struct DriftMap {
   const std::vector<DriftAxis>& places;
   const registration::PointIndex& index;
   const registration::Normals& normals;
-  const OccupancyGrid& surface;  ///< at DriftSearchConfig::hit_voxel
+  const SurfaceCells& surface;  ///< at DriftSearchConfig::hit_voxel
 };
 
 /// Poses T_map_scan that put the scan's drift onto the map's at its places, refined by ICP,

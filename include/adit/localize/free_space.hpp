@@ -34,6 +34,9 @@ struct FreeSpaceConfig {
   double min_incidence_cos = 0.5;
 };
 
+/// The key of the voxel of edge `voxel` (m) holding p (coordinates within +-2^20 voxels).
+std::uint64_t voxel_key(const Eigen::Vector3d& p, double voxel);
+
 /// Occupied voxels of the map, built once; lookups are const and thread-safe.
 class OccupancyGrid {
  public:
@@ -44,7 +47,6 @@ class OccupancyGrid {
   std::size_t size() const { return keys_.size(); }
 
  private:
-  std::uint64_t key(const Eigen::Vector3d& p) const;
   double voxel_ = 0.5;
   std::unordered_set<std::uint64_t> keys_;
 };
