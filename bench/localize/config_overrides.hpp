@@ -33,6 +33,7 @@ inline const std::map<std::string, Setter>& config_setters() {
       {"fine_score_ratio", set(&C::fine_score_ratio)},
       {"search_elsewhere", set(&C::search_elsewhere)},
       {"free_space.voxel", [](C& c, double v) { c.verification.free_space.voxel = v; }},
+      {"free_space_weight", [](C& c, double v) { c.verification.free_space_weight = v; }},
       {"slide_probe",  // 0: off; d > 0: probe at d and 3d metres
        [](C& c, double v) {
          c.slide_probe_m.clear();
@@ -61,6 +62,8 @@ inline const std::map<std::string, Setter>& config_setters() {
       {"drift_search.hit_normal_deg", [](C& c, double v) { c.drift_search.hit_normal_deg = v; }},
       {"drift_search.refine_distance", [](C& c, double v) { c.drift_search.refine_distance = v; }},
       {"verdict.ambiguity_ratio", [](C& c, double v) { c.verdict.ambiguity_ratio = v; }},
+      {"verdict.ambiguity_ratio_drift",
+       [](C& c, double v) { c.verdict.ambiguity_ratio_drift = v; }},
   };
   return setters;
 }

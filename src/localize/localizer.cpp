@@ -224,8 +224,10 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
   }
 
   // 5. Verdict.
+  bool searched_drifts = false;
   auto judge = [&] {
     VerdictInput vin;
+    vin.drift_search = searched_drifts;
     for (const auto& x : refined) vin.hypotheses.push_back(x.h);
     if (!refined.empty()) {
       vin.information = refined.front().icp.information;
@@ -260,6 +262,7 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
         detail::refine(q, along, surface, cfg, {[](const char*) {}, out_of_time});
     drop_tilted(second.candidates);
     detail::merge(refined, std::move(second.candidates), q, surface, cfg);
+    searched_drifts = true;
     verdict = judge();
     stage("drift_refine");
   }

@@ -76,6 +76,13 @@ Verdict decide(const VerdictInput& in, const VerdictConfig& config) {
         "the best fit is weak along the drift and a distinct pose scores %.2f of it (threshold "
         "%.2f for weak fits): it may have slid; send a longer scan or a prior",
         v.ambiguity_ratio, config.ambiguity_ratio_weak);
+  } else if (in.drift_search && v.ambiguity_ratio >= config.ambiguity_ratio_drift) {
+    v.reason = Reason::ambiguous;
+    v.detail = format(
+        "only a search along the map's drifts found a fit, and a distinct pose scores %.2f of "
+        "it (threshold %.2f for such fits): the scan has little of its own; send a longer "
+        "scan or a prior",
+        v.ambiguity_ratio, config.ambiguity_ratio_drift);
   } else if (weak_t || weak_r) {
     v.reason = Reason::degenerate;
     v.detail = weak_t ? format(

@@ -155,7 +155,7 @@ BendScan bend_scan(bool levelled) {
 
 }  // namespace
 
-TEST(DriftSearch, FindsAScanTheDescriptorSearchMissed) {
+TEST(DriftSearch, FindsTheTruePoseOfAScanTheDescriptorSearchMissed) {
   std::mt19937 rng(5);
   const test::SyntheticPackage packed(as_cloud(l_drift_surface(rng)), "drift-scan");
   const auto& package = packed.package();
@@ -186,7 +186,9 @@ TEST(DriftSearch, FindsAScanTheDescriptorSearchMissed) {
         EXPECT_FALSE(r.localized);
         continue;
       }
-      EXPECT_TRUE(r.localized) << r.detail;
+      // The best candidate is the truth; the verdict may still call it ambiguous (a fit only
+      // the drift search found needs a clearer margin, and plain legs look alike).
+      EXPECT_TRUE(r.localized || r.reason == localize::Reason::ambiguous) << r.detail;
       EXPECT_LT(dt, 0.1);
       EXPECT_LT(dr, 0.5);
     }

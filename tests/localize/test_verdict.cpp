@@ -47,6 +47,18 @@ TEST(Verdict, CloseSecondIsAmbiguous) {
   EXPECT_NE(v.detail.find("0.94"), std::string::npos) << v.detail;
 }
 
+TEST(Verdict, AFitOnlyTheDriftSearchFoundNeedsAClearerMargin) {
+  VerdictInput in = input({0.8, 0.56}, well_constrained());  // ratio 0.70
+  EXPECT_TRUE(decide(in).localized);
+  in.drift_search = true;
+  const auto v = decide(in);
+  EXPECT_FALSE(v.localized);
+  EXPECT_EQ(v.reason, Reason::ambiguous);
+  EXPECT_NE(v.detail.find("drifts"), std::string::npos) << v.detail;
+  in.hypotheses[1].score = 0.4;  // ratio 0.50
+  EXPECT_TRUE(decide(in).localized);
+}
+
 TEST(Verdict, PoorSupportIsNoOverlap) {
   const auto v = decide(input({0.1}, well_constrained()));
   EXPECT_FALSE(v.localized);

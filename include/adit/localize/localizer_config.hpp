@@ -76,7 +76,14 @@ struct LocalizerConfig {
   double elsewhere_margin = 5.0;
   int elsewhere_hypotheses = 4;
   double elsewhere_share = 0.4;
-  /// When nothing found fits, candidates placed along the map's drifts (drift_search.hpp).
+  /// When nothing found fits (`no_overlap`), candidates placed along the map's drifts
+  /// (drift_search.hpp) get the same refinement, and the verdict a stricter margin
+  /// (VerdictConfig::ambiguity_ratio_drift). The demo's ipad_30m_08 was no_overlap in every
+  /// upload format; now its best candidate is the truth (0.02 m, 0.36 deg) and the answer
+  /// `ambiguous` (ratio 0.72). On 90 in-map sections of five feature presets (seeds 2-3)
+  /// correct answers rose 75 -> 76 (6-DoF) and 76 -> 78 (gravity-aligned), none wrong, 0/20
+  /// negatives localized. It costs a refused scan about 0.5 s, and loading the demo map
+  /// (62 864 points) 0.3 s more.
   DriftSearchConfig drift_search;
   /// ICP in stages of shrinking correspondence distance (m).
   double icp_coarse_distance = 1.0;

@@ -28,6 +28,15 @@ struct VerdictConfig {
   /// localized answer with a weak direction in two benchmark runs was wrong (ratios 0.69 and
   /// 0.79); a weak fit without a competitor is still localized.
   double ambiguity_ratio_weak = 0.5;
+  /// The same when the candidates include the drift search's (the descriptors found nothing
+  /// that fits, so the scan has little that is its own). On twin drifts with 5% stray points
+  /// the drift search's best was the twin 40 m off in 9 of 16 answers, at ratios 0.69-0.82;
+  /// its right answers were at 0.49-0.83. At 0.6 no answer is wrong that was not before, and
+  /// 5 more of 612 in-map sections are right than without the search (twin seeds 1-3,
+  /// straight 2, intersection 1, curved 2, Localizer seeds 1-2, 6-DoF and gravity-aligned,
+  /// with and without 5% stray points: 432; five feature presets, seeds 2-3, both searches:
+  /// 180).
+  double ambiguity_ratio_drift = 0.6;
   /// Points closer than this (m) are not independent evidence: the covariance is
   /// inflated by (points per cell of this size), since neighbouring residuals correlate.
   /// Calibrated on the seed-1 gravity runs of six presets (41 sections whose best pose is
@@ -57,6 +66,7 @@ struct VerdictInput {
   double points_per_cell = 1.0;           ///< scan points per correlation cell (>= 1)
   double tolerance_m = 0.3;               ///< 1σ accepted along a weak direction
   double tolerance_deg = 1.0;
+  bool drift_search = false;  ///< the hypotheses include the drift search's
 };
 
 Verdict decide(const VerdictInput& input, const VerdictConfig& config = {});
