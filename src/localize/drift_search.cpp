@@ -55,13 +55,34 @@ bool same_place(const Candidate& a, const Candidate& b, const Eigen::Vector3d& a
   return dt < c.distinct_translation && dr * 180 / M_PI < c.distinct_rotation_deg;
 }
 
+// From a wall point to its drift's centre: the surface's centroid within the radius,
+// recomputed around itself.
+std::optional<DriftAxis> centre_of_drift(const registration::PointIndex& map,
+                                         const registration::Normals& normals, Eigen::Vector3f c,
+                                         const DriftSearchConfig& config) {
+  std::vector<registration::Neighbor> nb;
+  std::vector<int> near;
+  std::optional<DriftAxis> d;
+  for (int it = 0; it < config.centre_iterations; ++it) {
+    map.radius(c, static_cast<float>(config.axis_radius), nb);
+    near.clear();
+    for (const auto& n : nb) near.push_back(n.index);
+    d = drift_axis(map.points(), normals, near);
+    if (!d) break;
+    c = d->centre.cast<float>();
+  }
+  return d;
+}
+
 }  // namespace
 
 SurfaceCells::SurfaceCells(const registration::Points& points, const registration::Normals& normals,
                            double voxel)
     : voxel_(voxel) {
   for (std::size_t i = 0; i < points.size() && i < normals.size(); ++i)
-    if (normals[i].allFinite()) normals_[voxel_key(points[i].cast<double>(), voxel)] += normals[i];
+    if (normals[i].allFinite())
+      normals_.try_emplace(voxel_key(points[i].cast<double>(), voxel), Eigen::Vector3f::Zero())
+          .first->second += normals[i];
   for (auto& [key, n] : normals_)
     if (n.norm() > 0) n.normalize();
 }
@@ -106,22 +127,11 @@ std::vector<DriftAxis> drift_places(const registration::PointIndex& map,
   // recomputed around itself (a tube's centroid lies on its axis). One start per chunk, so
   // the places never depend on the thread count.
   std::vector<std::optional<DriftAxis>> centred(starts.size());
-  const float r = static_cast<float>(config.axis_radius);
-  registration::detail::parallel_chunks(static_cast<int>(starts.size()), config.threads,
-                                        [&](int i) {
-                                          std::vector<registration::Neighbor> nb;
-                                          std::vector<int> near;
-                                          Eigen::Vector3f c = starts[static_cast<std::size_t>(i)];
-                                          auto& d = centred[static_cast<std::size_t>(i)];
-                                          for (int it = 0; it < config.centre_iterations; ++it) {
-                                            map.radius(c, r, nb);
-                                            near.clear();
-                                            for (const auto& n : nb) near.push_back(n.index);
-                                            d = drift_axis(pts, map_normals, near);
-                                            if (!d) break;
-                                            c = d->centre.cast<float>();
-                                          }
-                                        });
+  registration::detail::parallel_chunks(
+      static_cast<int>(starts.size()), config.threads, [&](int i) {
+        centred[static_cast<std::size_t>(i)] =
+            centre_of_drift(map, map_normals, starts[static_cast<std::size_t>(i)], config);
+      });
   std::vector<DriftAxis> out;
   const double again = 0.5 * config.place_spacing;
   for (const auto& d : centred)
