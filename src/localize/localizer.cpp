@@ -8,14 +8,11 @@
 #include "adit/localize/grid_pose.hpp"
 #include "adit/localize/localizer_config.hpp"
 #include "adit/map/package.hpp"
-#include "adit/registration/parallel.hpp"
 #include "map_region.hpp"
 #include "refinement.hpp"
 #include "scan_preparation.hpp"
 
 namespace adit::localize {
-
-using registration::Points;
 
 struct Localizer::Impl {
   std::shared_ptr<const map::MapPackage> map;
