@@ -22,6 +22,25 @@ struct Localizer::Impl {
   std::vector<DriftAxis> drift_places;  // see drift_search.hpp
   SurfaceCells drift_surface;
 
+  // Candidates from the drift search at the places inside `region`, as coarse hypotheses.
+  std::vector<registration::Hypothesis> drift_candidates(const detail::PreparedScan& q,
+                                                         const MapRegion& region,
+                                                         bool gravity_aligned) const {
+    std::vector<DriftAxis> places;
+    for (const auto& p : drift_places)
+      if (region.contains(p.centre.cast<float>())) places.push_back(p);
+    DriftQuery dq{q.coarse, q.coarse_normals, q.coarse_icp, q.centroid.cast<float>(), {}};
+    if (!q.origins.positions.empty())
+      dq.sensor = q.origins.positions[q.origins.positions.size() / 2];
+    const DriftMap dm{places, map->point_index(), normals, drift_surface};
+    std::vector<registration::Hypothesis> out;
+    for (const auto& T : drift_hypotheses(dq, dm, gravity_aligned, config.drift_search)) {
+      out.emplace_back();
+      out.back().T_target_source = T;
+    }
+    return out;
+  }
+
   // The package builds the FPFH index once at load; the Localizer only queries it.
   const registration::FeatureIndex& features() const { return map->feature_index(); }
 
@@ -242,18 +261,7 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
   // along the map's drifts get the same refinement and verdict.
   if (verdict.reason == Reason::no_overlap && cfg.drift_search.enabled &&
       !impl_->drift_places.empty() && !out_of_time()) {
-    std::vector<DriftAxis> places;
-    for (const auto& p : impl_->drift_places)
-      if (region.contains(p.centre.cast<float>())) places.push_back(p);
-    DriftQuery rq{q.coarse, q.coarse_normals, q.coarse_icp, q.centroid.cast<float>(), {}};
-    if (!q.origins.positions.empty())
-      rq.sensor = q.origins.positions[q.origins.positions.size() / 2];
-    const DriftMap rm{places, map.point_index(), impl_->normals, impl_->drift_surface};
-    std::vector<registration::Hypothesis> along;
-    for (const auto& T : drift_hypotheses(rq, rm, options.gravity_aligned, cfg.drift_search)) {
-      along.emplace_back();
-      along.back().T_target_source = T;
-    }
+    const auto along = impl_->drift_candidates(q, region, options.gravity_aligned);
     stage("drift_search");
     detail::Refinement second =
         detail::refine(q, along, surface, cfg, {[](const char*) {}, out_of_time});

@@ -63,10 +63,12 @@ void verify_fine(Refined& x, const PreparedScan& q, const MapSurface& map,
   x.h.free_space_violation = v.violation;
 }
 
-// The best pose's information and residual over the whole fine cloud, not the subset.
+// The best pose's information and residual over the whole fine cloud, not the subset (once
+// per candidate).
 void full_information(Refined& x, const PreparedScan& q, const MapSurface& map,
                       const LocalizerConfig& cfg) {
-  if (q.fine_icp.size() >= q.fine.size()) return;
+  if (x.whole_cloud || q.fine_icp.size() >= q.fine.size()) return;
+  x.whole_cloud = true;
   registration::IcpConfig evaluate_only = fine_icp_config(cfg);
   evaluate_only.max_iterations = 0;
   const auto full =
@@ -154,10 +156,8 @@ Refinement refine(const PreparedScan& q, const std::vector<registration::Hypothe
       verify_fine(x, q, map, cfg);
       refined.push_back(std::move(x));
     }
-    const Eigen::Isometry3d before = refined.front().icp.T_target_source;
     std::stable_sort(refined.begin(), refined.end(), by_score);
-    if (!refined.front().icp.T_target_source.isApprox(before))
-      full_information(refined.front(), q, map, cfg);
+    full_information(refined.front(), q, map, cfg);
   }
   hooks.stage("verification");
   return out;
@@ -165,13 +165,10 @@ Refinement refine(const PreparedScan& q, const std::vector<registration::Hypothe
 
 void merge(std::vector<Refined>& into, std::vector<Refined> more, const PreparedScan& q,
            const MapSurface& map, const LocalizerConfig& cfg) {
-  const bool had = !into.empty();
-  const Eigen::Isometry3d before = had ? into.front().icp.T_target_source : Eigen::Isometry3d{};
   for (auto& x : more)
     if (!is_duplicate(into, x.icp.T_target_source, cfg)) into.push_back(std::move(x));
   std::stable_sort(into.begin(), into.end(), by_score);
-  if (!into.empty() && (!had || !into.front().icp.T_target_source.isApprox(before)))
-    full_information(into.front(), q, map, cfg);
+  if (!into.empty()) full_information(into.front(), q, map, cfg);
 }
 
 }  // namespace adit::localize::detail

@@ -19,6 +19,7 @@ namespace adit::localize::detail {
 struct Refined {
   Hypothesis h;
   registration::IcpResult icp;
+  bool whole_cloud = false;  ///< icp's information and RMSE are over the whole fine cloud
 };
 
 /// What refinement reads of the map (map frame), built once per map.
@@ -46,8 +47,8 @@ bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, const Loc
 Refinement refine(const PreparedScan& q, const std::vector<registration::Hypothesis>& hypotheses,
                   const MapSurface& map, const LocalizerConfig& cfg, const RefineHooks& hooks);
 
-/// Adds `more` to `into` (those not the same pose as one there), best score first; the new
-/// best, if it changed, gets its information over the whole fine cloud.
+/// Adds `more` to `into` (those not the same pose as one there), best score first; the best
+/// gets its information over the whole fine cloud, unless it has it already.
 void merge(std::vector<Refined>& into, std::vector<Refined> more, const PreparedScan& q,
            const MapSurface& map, const LocalizerConfig& cfg);
 
