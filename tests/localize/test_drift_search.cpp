@@ -10,6 +10,7 @@
 #include "adit/localize/drift_search.hpp"
 #include "adit/localize/localizer.hpp"
 #include "adit/localize/localizer_config.hpp"
+#include "synthetic_drift.hpp"
 #include "synthetic_package.hpp"
 
 using namespace adit;
@@ -40,16 +41,10 @@ std::vector<Eigen::Vector3d> l_drift_surface(std::mt19937& rng) {
   for (double s = 0; s <= kLength; s += 0.1) {
     const CentreLine c = l_drift(s);
     const Eigen::Vector2d left(-c.tangent.y(), c.tangent.x());
-    auto add = [&](double u, double z) {
+    test::drift_cross_section([&](double u, double z) {
       const Eigen::Vector2d p = c.position + u * left;
       pts.emplace_back(p.x() + noise(rng), p.y() + noise(rng), z + noise(rng));
-    };
-    for (double u = -2.0; u <= 2.0; u += 0.1) {
-      add(u, 0.0);
-      add(u, 3.5 + 0.5 * (1 - u * u / 4));
-      add(2.0, 1.75 + u * 0.875);
-      add(-2.0, 1.75 + u * 0.875);
-    }
+    });
   }
   return pts;
 }

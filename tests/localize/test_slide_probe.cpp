@@ -10,6 +10,7 @@
 
 #include "adit/localize/localizer.hpp"
 #include "adit/localize/localizer_config.hpp"
+#include "synthetic_drift.hpp"
 #include "synthetic_package.hpp"
 
 using namespace adit;
@@ -22,16 +23,10 @@ const Eigen::Vector3d kGridOrigin(300000.0, 700000.0, 100.0);
 std::vector<Eigen::Vector3d> featureless_drift(std::mt19937& rng) {
   std::normal_distribution<double> noise(0.0, 0.01);
   std::vector<Eigen::Vector3d> pts;
-  auto add = [&](double x, double y, double z) {
-    pts.emplace_back(x + noise(rng), y + noise(rng), z + noise(rng));
-  };
   for (double x = 0; x <= 80.0; x += 0.1)
-    for (double u = -2.0; u <= 2.0; u += 0.1) {
-      add(x, u, 0.0);
-      add(x, u, 3.5 + 0.5 * (1 - u * u / 4));
-      add(x, 2.0, 1.75 + u * 0.875);
-      add(x, -2.0, 1.75 + u * 0.875);
-    }
+    test::drift_cross_section([&](double u, double z) {
+      pts.emplace_back(x + noise(rng), u + noise(rng), z + noise(rng));
+    });
   return pts;
 }
 
