@@ -1,10 +1,8 @@
 #include "adit/localize/drift_search.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
-#include "adit/registration/downsample.hpp"
 #include "adit/registration/icp.hpp"
 #include "adit/registration/parallel.hpp"
 
@@ -14,7 +12,8 @@ namespace {
 
 struct Candidate {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  int hits = 0;
+  int hits = 0;        ///< probes on mapped surface facing their way (coarse cells)
+  double support = 0;  ///< once settled: the probes' support on the surface's planes
 };
 
 // The rotation taking unit vector a onto unit vector b (any, when they are opposite).
@@ -55,92 +54,66 @@ bool same_place(const Candidate& a, const Candidate& b, const Eigen::Vector3d& a
   return dt < c.distinct_translation && dr * 180 / M_PI < c.distinct_rotation_deg;
 }
 
-// From a wall point to its drift's centre: the surface's centroid within the radius,
-// recomputed around itself.
-std::optional<DriftAxis> centre_of_drift(const registration::PointIndex& map,
-                                         const registration::Normals& normals, Eigen::Vector3f c,
-                                         const DriftSearchConfig& config) {
-  std::vector<registration::Neighbor> nb;
-  std::vector<int> near;
-  std::optional<DriftAxis> d;
-  for (int it = 0; it < config.centre_iterations; ++it) {
-    map.radius(c, static_cast<float>(config.axis_radius), nb);
-    near.clear();
-    for (const auto& n : nb) near.push_back(n.index);
-    d = drift_axis(map.points(), normals, near);
-    if (!d) break;
-    c = d->centre.cast<float>();
+// Scan points with their normals (scan frame).
+using Probes = std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>;
+
+// About `count` of the scan's points with a normal, evenly strided.
+Probes probes(const DriftQuery& query, int count) {
+  Probes out;
+  const std::size_t stride =
+      std::max<std::size_t>(1, query.points.size() / static_cast<std::size_t>(std::max(1, count)));
+  for (std::size_t i = 0; i < query.points.size(); i += stride)
+    if (query.normals[i].allFinite())
+      out.emplace_back(query.points[i].cast<double>(), query.normals[i].cast<double>());
+  return out;
+}
+
+// The probes' summed support on the surface's planes at pose T.
+double plane_support(const Eigen::Isometry3d& T, const Probes& probe, const SurfaceCells& planes,
+                     const DriftSearchConfig& cfg) {
+  const double min_cos = std::cos(cfg.settle_normal_deg * M_PI / 180);
+  double s = 0;
+  for (const auto& [x, n] : probe) s += planes.support(T * x, T.linear() * n, min_cos);
+  return s;
+}
+
+// Settles a candidate into the drift's cross-section: a climb over shifts along and
+// across the drift's axis and (6-DoF) rolls about it, taking the move that raises the
+// probes' support most until none does, then again at half the step. A place's centre is
+// the drift's; the sensor's, which the scan was hung from, can be a metre or two off it.
+Candidate settle(Candidate c, const Eigen::Vector3d& anchor, const Eigen::Vector3d& axis,
+                 const Probes& probe, const SurfaceCells& planes, bool gravity_aligned,
+                 const DriftSearchConfig& cfg) {
+  auto support = [&](const Eigen::Isometry3d& T) { return plane_support(T, probe, planes, cfg); };
+  const Eigen::Vector3d a = (c.T.linear() * axis).normalized();
+  const Eigen::Vector3d u = a.unitOrthogonal(), v = a.cross(u);
+  double best = support(c.T);
+  double step = cfg.settle_step, roll = cfg.settle_roll_deg * M_PI / 180;
+  for (int level = 0; level < cfg.settle_levels; ++level, step *= 0.5, roll *= 0.5) {
+    std::vector<Eigen::Isometry3d> moves;
+    for (const Eigen::Vector3d& d : {a, u, v}) {
+      for (const double s : {step, -step}) moves.emplace_back(Eigen::Translation3d(s * d));
+    }
+    if (!gravity_aligned)
+      for (const double r : {roll, -roll}) moves.emplace_back(Eigen::AngleAxisd(r, a));
+    for (int m = 0; m < cfg.settle_moves; ++m) {
+      const Eigen::Vector3d p = c.T * anchor;  // rolls turn about the scan's anchor
+      Eigen::Isometry3d next = c.T;
+      bool moved = false;
+      for (const Eigen::Isometry3d& D : moves) {
+        const Eigen::Isometry3d T = Eigen::Translation3d(p) * D * Eigen::Translation3d(-p) * c.T;
+        const double s = support(T);
+        if (s > best) best = s, next = T, moved = true;
+      }
+      if (!moved) break;
+      c.T = next;
+    }
   }
-  return d;
+  c.support = best;
+  return c;
 }
 
 }  // namespace
-
-SurfaceCells::SurfaceCells(const registration::Points& points, const registration::Normals& normals,
-                           double voxel)
-    : voxel_(voxel) {
-  for (std::size_t i = 0; i < points.size() && i < normals.size(); ++i)
-    if (normals[i].allFinite())
-      normals_.try_emplace(voxel_key(points[i].cast<double>(), voxel), Eigen::Vector3f::Zero())
-          .first->second += normals[i];
-  for (auto& [key, n] : normals_)
-    if (n.norm() > 0) n.normalize();
-}
-
-bool SurfaceCells::agrees(const Eigen::Vector3d& p, const Eigen::Vector3d& n,
-                          double min_cos) const {
-  const auto it = normals_.find(voxel_key(p, voxel_));
-  return it != normals_.end() && it->second.cast<double>().dot(n) >= min_cos;
-}
-
-std::optional<DriftAxis> drift_axis(const registration::Points& points,
-                                    const registration::Normals& normals,
-                                    const std::vector<int>& near) {
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  int n = 0;
-  for (int i : near) {
-    const Eigen::Vector3d m = normals[static_cast<std::size_t>(i)].cast<double>();
-    if (!m.allFinite()) continue;
-    scatter += m * m.transpose();
-    sum += points[static_cast<std::size_t>(i)].cast<double>();
-    ++n;
-  }
-  if (n < 10) return std::nullopt;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
-  DriftAxis d;
-  d.centre = sum / n;
-  d.axis = eig.eigenvectors().col(0).normalized();
-  return d;
-}
-
-std::vector<DriftAxis> drift_places(const registration::PointIndex& map,
-                                    const registration::Normals& map_normals,
-                                    const DriftSearchConfig& config) {
-  // One start per cell of the map's surface: the point nearest the cell's centre.
-  registration::DownsampleConfig cells;
-  cells.voxel_size = static_cast<float>(config.place_spacing);
-  cells.isolated.enabled = false;
-  const auto& pts = map.points();
-  const registration::Points starts = registration::downsample(pts, cells).points;
-  // The centre of the drift around each start: the surface's centroid within the radius,
-  // recomputed around itself (a tube's centroid lies on its axis). One start per chunk, so
-  // the places never depend on the thread count.
-  std::vector<std::optional<DriftAxis>> centred(starts.size());
-  registration::detail::parallel_chunks(
-      static_cast<int>(starts.size()), config.threads, [&](int i) {
-        centred[static_cast<std::size_t>(i)] =
-            centre_of_drift(map, map_normals, starts[static_cast<std::size_t>(i)], config);
-      });
-  std::vector<DriftAxis> out;
-  const double again = 0.5 * config.place_spacing;
-  for (const auto& d : centred)
-    if (d && std::none_of(out.begin(), out.end(), [&](const DriftAxis& o) {
-          return (o.centre - d->centre).norm() < again;
-        }))
-      out.push_back(*d);
-  return out;
-}
 
 // The scan's place: its axis around the sensor, which sits inside the drift; without a
 // trajectory, the drift's centre found from the point nearest the scan's centroid.
@@ -181,12 +154,7 @@ std::vector<Eigen::Isometry3d> drift_hypotheses(const DriftQuery& query, const D
   if (!own) return {};
   const Eigen::Vector3f anchor = own->centre.cast<float>();
 
-  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> probe;  // evenly strided, with normals
-  const std::size_t stride =
-      std::max<std::size_t>(1, scan.size() / static_cast<std::size_t>(config.score_points));
-  for (std::size_t i = 0; i < scan.size(); i += stride)
-    if (query.normals[i].allFinite())
-      probe.emplace_back(scan[i].cast<double>(), query.normals[i].cast<double>());
+  const Probes probe = probes(query, config.score_points);
   const double min_cos = std::cos(config.hit_normal_deg * M_PI / 180);
 
   // Score every turn at every place (one place per chunk, so the order never depends on
@@ -208,8 +176,26 @@ std::vector<Eigen::Isometry3d> drift_hypotheses(const DriftQuery& query, const D
   std::stable_sort(all.begin(), all.end(),
                    [](const Candidate& a, const Candidate& b) { return a.hits > b.hits; });
 
-  std::vector<Candidate> best;
+  // The best settled into the cross-section and ranked again, on more of the scan.
   const Eigen::Vector3d a = anchor.cast<double>();
+  all.resize(std::min(all.size(), static_cast<std::size_t>(std::max(0, config.settle_candidates))));
+  const Probes ranking = probes(query, config.rank_points);
+  registration::detail::parallel_chunks(static_cast<int>(all.size()), config.threads, [&](int i) {
+    Candidate& c = all[static_cast<std::size_t>(i)];
+    c = settle(c, a, own->axis, probe, map.planes, gravity_aligned, config);
+    c.support = plane_support(c.T, ranking, map.planes, config);
+  });
+  std::stable_sort(all.begin(), all.end(),
+                   [](const Candidate& x, const Candidate& y) { return x.support > y.support; });
+  if (query.rival_of) {  // look-alikes only: elsewhere, and about as well supported
+    const Candidate found{*query.rival_of, 0,
+                          plane_support(*query.rival_of, ranking, map.planes, config)};
+    std::erase_if(all, [&](const Candidate& c) {
+      return c.support < config.rival_share * found.support || same_place(found, c, a, config);
+    });
+  }
+
+  std::vector<Candidate> best;
   for (const auto& c : all) {
     if (static_cast<int>(best.size()) >= config.max_hypotheses) break;
     if (std::none_of(best.begin(), best.end(),

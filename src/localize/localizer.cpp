@@ -20,19 +20,22 @@ struct Localizer::Impl {
   registration::Normals normals;  // copied once: the algorithms take std::vector
   OccupancyGrid occupancy;
   std::vector<DriftAxis> drift_places;  // see drift_search.hpp
-  SurfaceCells drift_surface;
+  SurfaceCells drift_surface;           // coarse cells that count a candidate's hits
+  SurfaceCells drift_planes;            // finer, whose planes settle the best candidates
 
   // Candidates from the drift search at the places inside `region`, as coarse hypotheses.
-  std::vector<registration::Hypothesis> drift_candidates(const detail::PreparedScan& q,
-                                                         const MapRegion& region,
-                                                         bool gravity_aligned) const {
+  // With `rival_of`, only look-alikes of that fit.
+  std::vector<registration::Hypothesis> drift_candidates(
+      const detail::PreparedScan& q, const MapRegion& region, bool gravity_aligned,
+      const std::optional<Eigen::Isometry3d>& rival_of) const {
     std::vector<DriftAxis> places;
     for (const auto& p : drift_places)
       if (region.contains(p.centre.cast<float>())) places.push_back(p);
-    DriftQuery dq{q.coarse, q.coarse_normals, q.coarse_icp, q.centroid.cast<float>(), {}};
+    DriftQuery dq{q.coarse, q.coarse_normals, q.coarse_icp, q.centroid.cast<float>(), {}, {}};
     if (!q.origins.positions.empty())
       dq.sensor = q.origins.positions[q.origins.positions.size() / 2];
-    const DriftMap dm{places, map->point_index(), normals, drift_surface};
+    dq.rival_of = rival_of;
+    const DriftMap dm{places, map->point_index(), normals, drift_surface, drift_planes};
     std::vector<registration::Hypothesis> out;
     for (const auto& T : drift_hypotheses(dq, dm, gravity_aligned, config.drift_search)) {
       out.emplace_back();
@@ -51,8 +54,9 @@ struct Localizer::Impl {
         occupancy(map->point_index().points(), c.verification.free_space.voxel) {
     if (!config.drift_search.enabled) return;
     drift_places = localize::drift_places(map->point_index(), normals, config.drift_search);
-    drift_surface =
-        SurfaceCells(map->point_index().points(), normals, config.drift_search.hit_voxel);
+    const auto& points = map->point_index().points();
+    drift_surface = SurfaceCells(points, normals, config.drift_search.hit_voxel);
+    drift_planes = SurfaceCells(points, normals, config.drift_search.settle_voxel);
   }
 };
 
@@ -240,10 +244,9 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
   }
 
   // 5. Verdict.
-  bool searched_drifts = false;
   auto judge = [&] {
     VerdictInput vin;
-    vin.drift_search = searched_drifts;
+    vin.drift_search = !refined.empty() && refined.front().from_drift_search;
     for (const auto& x : refined) vin.hypotheses.push_back(x.h);
     if (!refined.empty()) {
       vin.information = refined.front().icp.information;
@@ -257,17 +260,21 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
   };
   Verdict verdict = judge();
 
-  // Nothing found fits: the descriptors may have missed a plain drift. Candidates placed
-  // along the map's drifts get the same refinement and verdict.
-  if (verdict.reason == Reason::no_overlap && cfg.drift_search.enabled &&
+  // Nothing found fits, or only weakly: the descriptors may have missed a plain drift, or
+  // found a look-alike of it. Candidates placed along the map's drifts get the same
+  // refinement and verdict.
+  const bool weak = !refined.empty() && refined.front().h.score < cfg.drift_recheck_below;
+  if ((verdict.reason == Reason::no_overlap || weak) && cfg.drift_search.enabled &&
       !impl_->drift_places.empty() && !out_of_time()) {
-    const auto along = impl_->drift_candidates(q, region, options.gravity_aligned);
+    std::optional<Eigen::Isometry3d> rival_of;
+    if (verdict.reason != Reason::no_overlap) rival_of = refined.front().icp.T_target_source;
+    const auto along = impl_->drift_candidates(q, region, options.gravity_aligned, rival_of);
     stage("drift_search");
     detail::Refinement second =
         detail::refine(q, along, surface, cfg, {[](const char*) {}, out_of_time});
     drop_tilted(second.candidates);
+    for (auto& x : second.candidates) x.from_drift_search = true;
     detail::merge(refined, std::move(second.candidates), q, surface, cfg);
-    searched_drifts = true;
     verdict = judge();
     stage("drift_refine");
   }

@@ -19,7 +19,8 @@ namespace adit::localize::detail {
 struct Refined {
   Hypothesis h;
   registration::IcpResult icp;
-  bool whole_cloud = false;  ///< icp's information and RMSE are over the whole fine cloud
+  bool whole_cloud = false;        ///< icp's information and RMSE are over the whole fine cloud
+  bool from_drift_search = false;  ///< a drift search candidate, not a descriptor match's
 };
 
 /// What refinement reads of the map (map frame), built once per map.

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -113,15 +114,23 @@ TEST(DriftSearch, PlacesLieOnTheDriftsCentreLineWithItsDirection) {
 
 namespace {
 
+// Where the scan's sensor walks: `left` m left of the centre line, `height` m above the
+// floor, seeing the surface within `range` m of it.
+struct Walk {
+  double left = 0.0;
+  double height = 1.5;
+  double range = 1e9;
+};
+
 // The surface within 20 m of the bend's middle, resurveyed (other noise), in a scan frame
-// turned 30 deg in yaw and, unless levelled, tilted 4 and 3 deg; with a walk along the
-// centre line 1.5 m above the floor.
+// turned 30 deg in yaw and, unless levelled, tilted 4 and 3 deg; with a walk through the
+// bend.
 struct BendScan {
   PointCloud cloud;
   Trajectory walk;
   Eigen::Isometry3d T_local_scan = Eigen::Isometry3d::Identity();
 };
-BendScan bend_scan(bool levelled) {
+BendScan bend_scan(bool levelled, const Walk& w = {}) {
   BendScan b;
   std::mt19937 rescan(6);
   const double middle = 40.0 + 0.25 * M_PI * 15.0;
@@ -131,20 +140,25 @@ BendScan bend_scan(bool levelled) {
     R = R * Eigen::AngleAxisd(0.07, Eigen::Vector3d::UnitY()) *
         Eigen::AngleAxisd(-0.05, Eigen::Vector3d::UnitX());
   b.T_local_scan.linear() = R;
-  b.T_local_scan.translation() = Eigen::Vector3d(bend.x(), bend.y(), 1.5);
+  b.T_local_scan.translation() = Eigen::Vector3d(bend.x(), bend.y(), w.height);
   const Eigen::Isometry3d T_scan_local = b.T_local_scan.inverse();
-  for (const auto& p : l_drift_surface(rescan))
-    if ((p.head<2>() - bend).norm() < 20.0)
-      b.cloud.points.push_back((T_scan_local * p).cast<float>());
+  std::vector<Eigen::Vector3d> sensors;
   for (double s = middle - 16.0, t = 0; t < 32.0; s += 1.0, t += 1.0) {
     const CentreLine c = l_drift(s);
+    const Eigen::Vector2d at = c.position + w.left * Eigen::Vector2d(-c.tangent.y(), c.tangent.x());
     Eigen::Isometry3d T_local_sensor = Eigen::Isometry3d::Identity();
     T_local_sensor.linear() =
         Eigen::AngleAxisd(std::atan2(c.tangent.y(), c.tangent.x()), Eigen::Vector3d::UnitZ())
             .toRotationMatrix();
-    T_local_sensor.translation() = Eigen::Vector3d(c.position.x(), c.position.y(), 1.5);
+    T_local_sensor.translation() = Eigen::Vector3d(at.x(), at.y(), w.height);
+    sensors.push_back(T_local_sensor.translation());
     b.walk.poses.push_back({t, T_scan_local * T_local_sensor});
   }
+  for (const auto& p : l_drift_surface(rescan))
+    if ((p.head<2>() - bend).norm() < 20.0 &&
+        std::any_of(sensors.begin(), sensors.end(),
+                    [&](const Eigen::Vector3d& q) { return (p - q).norm() < w.range; }))
+      b.cloud.points.push_back((T_scan_local * p).cast<float>());
   return b;
 }
 
@@ -187,5 +201,37 @@ TEST(DriftSearch, FindsTheTruePoseOfAScanTheDescriptorSearchMissed) {
       EXPECT_LT(dt, 0.1);
       EXPECT_LT(dr, 0.5);
     }
+  }
+}
+
+// A handheld sensor is not at the drift's centre: here it walks 1.3 m from the inner wall's
+// side of the centre line, 1 m above the floor, seeing 5 m around it. The drift search hangs
+// the scan from that sensor at the drift's places, so its candidates start about 1.5 m off;
+// settled into the cross-section, the best of them is the truth.
+TEST(DriftSearch, SettlesAScanWhoseSensorWalkedOffTheDriftsCentre) {
+  std::mt19937 rng(5);
+  const test::SyntheticPackage packed(as_cloud(l_drift_surface(rng)), "drift-settle");
+  const auto& package = packed.package();
+  Eigen::Isometry3d T_map_local = Eigen::Isometry3d::Identity();
+  T_map_local.translation() = kGridOrigin - package->origin();
+
+  const BendScan scan = bend_scan(false, {.left = 1.3, .height = 1.0, .range = 5.0});
+  const Eigen::Isometry3d truth = T_map_local * scan.T_local_scan;
+  for (const int settled : {0, 500}) {
+    localize::LocalizerConfig config;
+    config.max_matched_features = 1;
+    config.search_elsewhere = false;
+    config.drift_search.settle_candidates = settled;
+    const localize::Localizer localizer(package, config);
+    const auto r = localizer.localize(scan.cloud, scan.walk, {});
+    const double dt = (r.T_map_scan.translation() - truth.translation()).norm();
+    const double dr =
+        Eigen::AngleAxisd(r.T_map_scan.linear().transpose() * truth.linear()).angle() * 180 / M_PI;
+    std::printf("%d settled: localized=%d reason=%s, error %.3f m %.2f deg\n", settled, r.localized,
+                std::string(localize::reason_name(r.reason)).c_str(), dt, dr);
+    if (settled == 0) continue;
+    EXPECT_TRUE(r.localized || r.reason == localize::Reason::ambiguous) << r.detail;
+    EXPECT_LT(dt, 0.1);
+    EXPECT_LT(dr, 0.5);
   }
 }

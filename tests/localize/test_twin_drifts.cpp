@@ -96,3 +96,46 @@ TEST(TwinDrifts, AScanOfOneCopyIsAmbiguousWithBothPlacesListed) {
     EXPECT_TRUE(near_truth && near_twin) << "both copies must be among the hypotheses";
   }
 }
+
+// When the descriptor search proposes one copy only (here: one RANSAC hypothesis, no second
+// search), its fit looks unique. The drift search, run on fits weaker than
+// `drift_recheck_below`, finds the other copy and the answer becomes `ambiguous`.
+TEST(TwinDrifts, AFitFoundAloneIsRecheckedAlongTheMapsDrifts) {
+  std::mt19937 rng(11);
+  const std::vector<Eigen::Vector3d> a = drift(60.0, 0.1, rng);
+  PointCloud map_cloud;
+  map_cloud.origin = kGridOrigin;
+  for (const auto& p : a) {
+    map_cloud.points.push_back(p.cast<float>());
+    map_cloud.points.push_back((p + kTwinOffset).cast<float>());
+  }
+  const test::SyntheticPackage packed(map_cloud, "twins-recheck");
+  const auto& package = packed.package();
+
+  const Eigen::Vector3d centre(32.0, 0.0, 1.5);
+  PointCloud scan;
+  for (const auto& p : a)
+    if ((p - centre).head<2>().norm() < 10.0) scan.points.push_back((p - centre).cast<float>());
+
+  for (const double recheck : {0.0, 1.0}) {
+    localize::LocalizerConfig config;
+    config.search_elsewhere = false;
+    config.ransac.num_hypotheses = 1;
+    config.drift_recheck_below = recheck;
+    const localize::Localizer localizer(package, config);
+    localize::LocalizeOptions options;
+    options.gravity_aligned = true;
+    options.max_hypotheses = 1;
+    const auto r = localizer.localize(scan, Trajectory{}, options);
+    std::printf("drift_recheck_below=%.1f: localized=%d reason=%s ratio %.2f\n", recheck,
+                r.localized, std::string(localize::reason_name(r.reason)).c_str(),
+                r.ambiguity_ratio);
+    if (recheck == 0.0) {
+      EXPECT_TRUE(r.localized) << "one hypothesis alone looks unique: " << r.detail;
+      continue;
+    }
+    EXPECT_FALSE(r.localized);
+    EXPECT_EQ(r.reason, localize::Reason::ambiguous) << r.detail;
+    EXPECT_GT(r.ambiguity_ratio, 0.85);
+  }
+}

@@ -5,16 +5,18 @@
 // RANSAC never proposes its true pose. But every scan of a drift has the drift's axis: the
 // direction its surface normals avoid. Placing the scan's axis on the map's axis at places
 // every few metres through the map's drifts, turned both ways and, for a 6-DoF search,
-// rolled about the axis, and counting how much of the scan lands on mapped surface, gives a
-// few candidates that the Localizer refines and verifies as it does RANSAC's.
+// rolled about the axis, and counting how much of the scan lands on mapped surface, gives
+// candidates. A place's centre is the drift's, a handheld sensor's is not, so each of the
+// best is then settled into the drift's cross-section (a climb over small shifts and
+// rolls, scored against the surface's planes) before the few best are refined by ICP; the
+// Localizer verifies them as it does RANSAC's.
 
 #include <Eigen/Geometry>
 #include <optional>
 #include <span>
-#include <unordered_map>
 #include <vector>
 
-#include "adit/localize/free_space.hpp"
+#include "adit/localize/surface_cells.hpp"
 #include "adit/registration/point_index.hpp"
 #include "adit/registration/types.hpp"
 
@@ -22,34 +24,41 @@ namespace adit::localize {
 
 struct DriftSearchConfig {
   bool enabled = true;
-  double place_spacing = 2.0;         ///< m between places along a drift
-  double axis_radius = 6.0;           ///< m around a place whose surface normals give its axis
-  int centre_iterations = 3;          ///< mean-shift steps from a wall point to its drift's centre
-  int roll_steps = 12;                ///< 6-DoF: turns about the axis tried (gravity-aligned: none)
-  int score_points = 128;             ///< scan points counted per candidate (evenly strided)
-  double hit_voxel = 1.0;             ///< m, cells of mapped surface a counted point must land in
-  double hit_normal_deg = 45.0;       ///< ... facing as the point's normal does, within this
+  double place_spacing = 2.0;    ///< m between places along a drift
+  double axis_radius = 6.0;      ///< m around a place whose surface normals give its axis
+  int centre_iterations = 3;     ///< mean-shift steps from a wall point to its drift's centre
+  int roll_steps = 12;           ///< 6-DoF: turns about the axis tried (gravity-aligned: none)
+  int score_points = 128;        ///< scan points counted per candidate (evenly strided)
+  double hit_voxel = 1.0;        ///< m, cells of mapped surface a counted point must land in
+  double hit_normal_deg = 45.0;  ///< ... facing as the point's normal does, within this
+  /// Best candidates settled into the cross-section (0: none). The demo's ipad_10m_02, a
+  /// handheld walk up a plain crosscut, was `no_overlap`: its true place's candidates
+  /// started about 2 m and 5-7 deg off (ranked 447-1223 of 15 024), outside ICP's reach.
+  /// Settled, the best is the truth (0.09 m, 0.35 deg; `ambiguous` at ratio 0.70). On the
+  /// calibration sets `no_overlap` answers became `ambiguous` (look-alikes: 6-DoF 13 -> 6,
+  /// with stray points 47 -> 32, gravity-aligned 4 -> 2; feature presets 8 -> 6, 4 -> 3),
+  /// no answer became wrong and none right one changed. A refused scan pays ~0.1 s more.
+  int settle_candidates = 500;
+  double settle_voxel = 0.5;        ///< m, cells whose planes score a settling candidate
+  double settle_normal_deg = 30.0;  ///< ... counted only where they face as the point does
+  double settle_step = 0.5;         ///< m, first shift along and across the drift (halved)
+  double settle_roll_deg = 5.0;     ///< 6-DoF: first roll about the drift's axis (halved)
+  int settle_levels = 2;            ///< step sizes tried, each half the last
+  int settle_moves = 8;             ///< most moves at each step size
+  int rank_points = 1024;           ///< scan points whose support ranks the settled candidates
+  /// See DriftQuery::rival_of. Support here is the settled candidates' ranking support
+  /// (rank_points). On the demo map the best candidate elsewhere had 0.50-0.55 of a found
+  /// fit's (the three sections that were rechecked); on twin drifts 0.69-0.91. On the twin
+  /// and straight-drift presets (seeds 1-3 and 2, Localizer seeds 1-2, four variants: 288
+  /// answers) 0.6 gave 18 right and 1 wrong, against 15 and 1 with no share; on the demo a
+  /// rechecked scan then skips the refinement.
+  double rival_share = 0.6;
   int max_hypotheses = 16;            ///< best distinct candidates, refined and returned
   double distinct_translation = 2.0;  ///< m; closer candidates are one
   double distinct_rotation_deg = 20.0;
   double refine_distance = 1.0;  ///< m, ICP correspondence distance from a candidate, then half
   int refine_iterations = 10;
   int threads = 2;
-};
-
-/// Cells of the map's surface with the mean normal of its points in each, built once;
-/// lookups are const and thread-safe.
-class SurfaceCells {
- public:
-  SurfaceCells() = default;
-  SurfaceCells(const registration::Points& points, const registration::Normals& normals,
-               double voxel);
-  /// Whether p lands in a cell whose surface faces as n does (cosine at least min_cos).
-  bool agrees(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double min_cos) const;
-
- private:
-  double voxel_ = 1.0;
-  std::unordered_map<std::uint64_t, Eigen::Vector3f> normals_;
 };
 
 /// A place in a drift: the centre of the surface around it and the drift's direction there.
@@ -79,6 +88,10 @@ struct DriftQuery {
   const registration::Points& icp_points;  ///< thinned cloud for the refinement
   Eigen::Vector3f centroid;                ///< of `points`
   std::optional<Eigen::Vector3f> sensor;   ///< a sensor position (the middle one), if known
+  /// A fit already found (T_map_scan) when the search looks for look-alikes of it: only
+  /// candidates elsewhere whose support is at least DriftSearchConfig::rival_share of its
+  /// own are returned.
+  std::optional<Eigen::Isometry3d> rival_of;
 };
 
 /// The map as the drift search sees it (map frame), built once per map.
@@ -87,10 +100,12 @@ struct DriftMap {
   const registration::PointIndex& index;
   const registration::Normals& normals;
   const SurfaceCells& surface;  ///< at DriftSearchConfig::hit_voxel
+  const SurfaceCells& planes;   ///< at DriftSearchConfig::settle_voxel
 };
 
-/// Poses T_map_scan that put the scan's drift onto the map's at its places, refined by ICP,
-/// best first (empty when the scan has no axis near its sensor or centre).
+/// Poses T_map_scan that put the scan's drift onto the map's at its places, settled into
+/// the cross-section and refined by ICP, best first (empty when the scan has no axis near its
+/// sensor or centre).
 std::vector<Eigen::Isometry3d> drift_hypotheses(const DriftQuery& scan, const DriftMap& map,
                                                 bool gravity_aligned,
                                                 const DriftSearchConfig& config);

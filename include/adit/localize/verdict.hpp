@@ -28,7 +28,7 @@ struct VerdictConfig {
   /// localized answer with a weak direction in two benchmark runs was wrong (ratios 0.69 and
   /// 0.79); a weak fit without a competitor is still localized.
   double ambiguity_ratio_weak = 0.5;
-  /// The same when the candidates include the drift search's (the descriptors found nothing
+  /// The same when the best candidate is the drift search's (the descriptors found nothing
   /// that fits, so the scan has little that is its own). On twin drifts with 5% stray points
   /// the drift search's best was the twin 40 m off in 9 of 16 answers, at ratios 0.69-0.82;
   /// its right answers were at 0.49-0.83. At 0.6 no answer is wrong that was not before, and
@@ -66,7 +66,7 @@ struct VerdictInput {
   double points_per_cell = 1.0;           ///< scan points per correlation cell (>= 1)
   double tolerance_m = 0.3;               ///< 1σ accepted along a weak direction
   double tolerance_deg = 1.0;
-  bool drift_search = false;  ///< the hypotheses include the drift search's
+  bool drift_search = false;  ///< the best hypothesis is the drift search's
 };
 
 Verdict decide(const VerdictInput& input, const VerdictConfig& config = {});
