@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <utility>
 
 #include "adit/localize/drift_search.hpp"
 #include "adit/localize/localizer.hpp"
@@ -162,6 +163,13 @@ BendScan bend_scan(bool levelled, const Walk& w = {}) {
   return b;
 }
 
+// Translation (m) and rotation (deg) between an estimate and the truth.
+std::pair<double, double> pose_error(const Eigen::Isometry3d& estimate,
+                                     const Eigen::Isometry3d& truth) {
+  return {(estimate.translation() - truth.translation()).norm(),
+          Eigen::AngleAxisd(estimate.linear().transpose() * truth.linear()).angle() * 180 / M_PI};
+}
+
 }  // namespace
 
 TEST(DriftSearch, FindsTheTruePoseOfAScanTheDescriptorSearchMissed) {
@@ -184,10 +192,7 @@ TEST(DriftSearch, FindsTheTruePoseOfAScanTheDescriptorSearchMissed) {
       localize::LocalizeOptions options;
       options.gravity_aligned = gravity_aligned;
       const auto r = localizer.localize(scan.cloud, scan.walk, options);
-      const double dt = (r.T_map_scan.translation() - truth.translation()).norm();
-      const double dr =
-          Eigen::AngleAxisd(r.T_map_scan.linear().transpose() * truth.linear()).angle() * 180 /
-          M_PI;
+      const auto [dt, dr] = pose_error(r.T_map_scan, truth);
       std::printf("%s, drift search %s: localized=%d reason=%s, error %.3f m %.2f deg\n",
                   gravity_aligned ? "gravity-aligned" : "6-DoF", search ? "on" : "off", r.localized,
                   std::string(localize::reason_name(r.reason)).c_str(), dt, dr);
@@ -224,9 +229,7 @@ TEST(DriftSearch, SettlesAScanWhoseSensorWalkedOffTheDriftsCentre) {
     config.drift_search.settle_candidates = settled;
     const localize::Localizer localizer(package, config);
     const auto r = localizer.localize(scan.cloud, scan.walk, {});
-    const double dt = (r.T_map_scan.translation() - truth.translation()).norm();
-    const double dr =
-        Eigen::AngleAxisd(r.T_map_scan.linear().transpose() * truth.linear()).angle() * 180 / M_PI;
+    const auto [dt, dr] = pose_error(r.T_map_scan, truth);
     std::printf("%d settled: localized=%d reason=%s, error %.3f m %.2f deg\n", settled, r.localized,
                 std::string(localize::reason_name(r.reason)).c_str(), dt, dr);
     if (settled == 0) continue;

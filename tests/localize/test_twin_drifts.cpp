@@ -44,18 +44,23 @@ std::vector<Eigen::Vector3d> drift(double length, double step, std::mt19937& rng
   return pts;
 }
 
+// The map: the drift and its copy kTwinOffset away.
+PointCloud twin_map(const std::vector<Eigen::Vector3d>& drift_points) {
+  PointCloud map_cloud;
+  map_cloud.origin = kGridOrigin;
+  for (const auto& p : drift_points) {
+    map_cloud.points.push_back(p.cast<float>());
+    map_cloud.points.push_back((p + kTwinOffset).cast<float>());
+  }
+  return map_cloud;
+}
+
 }  // namespace
 
 TEST(TwinDrifts, AScanOfOneCopyIsAmbiguousWithBothPlacesListed) {
   std::mt19937 rng(11);
   const std::vector<Eigen::Vector3d> a = drift(60.0, 0.1, rng);
-  PointCloud map_cloud;
-  map_cloud.origin = kGridOrigin;
-  for (const auto& p : a) {
-    map_cloud.points.push_back(p.cast<float>());
-    map_cloud.points.push_back((p + kTwinOffset).cast<float>());
-  }
-  const test::SyntheticPackage packed(map_cloud, "twins");
+  const test::SyntheticPackage packed(twin_map(a), "twins");
   const auto& package = packed.package();
 
   // The scan: the first copy within 10 m of x = 32 (the stub and the niche's end), seen
@@ -103,13 +108,7 @@ TEST(TwinDrifts, AScanOfOneCopyIsAmbiguousWithBothPlacesListed) {
 TEST(TwinDrifts, AFitFoundAloneIsRecheckedAlongTheMapsDrifts) {
   std::mt19937 rng(11);
   const std::vector<Eigen::Vector3d> a = drift(60.0, 0.1, rng);
-  PointCloud map_cloud;
-  map_cloud.origin = kGridOrigin;
-  for (const auto& p : a) {
-    map_cloud.points.push_back(p.cast<float>());
-    map_cloud.points.push_back((p + kTwinOffset).cast<float>());
-  }
-  const test::SyntheticPackage packed(map_cloud, "twins-recheck");
+  const test::SyntheticPackage packed(twin_map(a), "twins-recheck");
   const auto& package = packed.package();
 
   const Eigen::Vector3d centre(32.0, 0.0, 1.5);
