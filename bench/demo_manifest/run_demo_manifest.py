@@ -3,13 +3,15 @@
 
 usage: run_demo_manifest.py --server BUILD/server/adit-server --client BUILD/client/adit
          --convert BUILD/bench/demo_manifest/convert_cloud --map DEMO.adm --demo maps/demo
-         --out DIR   (DEMO.adm: `adit-map pack` of maps/demo/map, as scripts/demo.sh does)
+         --out DIR [--check-response BUILD/tests/demo_manifest/check_response]
+         (DEMO.adm: `adit-map pack` of maps/demo/map, as scripts/demo.sh does)
 
 Issue 6's acceptance: each section the demo manifest lists, converted to each supported
 upload format and sent with its trajectory, localizes within 0.1 m and 0.5 deg of the
 simulator's truth or comes back `ambiguous`; a negative section (a drift not in the map)
-comes back not localized. Prints the count of each outcome; a run where nothing localizes
-fails. Exit 0 = pass.
+comes back not localized; with --check-response, every answer conforms to the OpenAPI
+document the server serves. Prints the count of each outcome; a run where nothing
+localizes fails. Exit 0 = pass.
 """
 import argparse
 import collections
@@ -18,6 +20,7 @@ import json
 import os
 import subprocess
 import sys
+import urllib.request
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "tests", "common"))
@@ -35,10 +38,26 @@ FORMATS = {
 }
 
 
+def schema_violations(checker, url, out, answers):
+    """Each answer checked against the OpenAPI document the server itself serves."""
+    doc = os.path.join(out, "openapi.json")
+    with urllib.request.urlopen(url + "/openapi.json", timeout=60) as r, open(doc, "wb") as f:
+        f.write(r.read())
+    r = subprocess.run([checker, doc, "/v1/maps/{map}/localize", "post", "200", *answers],
+                       capture_output=True, text=True)
+    if r.returncode == 2:
+        return [f"schema check could not run: {r.stderr.strip()}"]
+    print(f"schema: {len(answers)} answers checked against GET /openapi.json, "
+          f"{len(r.stdout.splitlines())} violations", flush=True)
+    return [f"schema: {line}" for line in r.stdout.splitlines()]
+
+
 def main():
     ap = argparse.ArgumentParser()
     for k in ("server", "client", "convert", "map", "demo", "out"):
         ap.add_argument("--" + k, required=True)
+    ap.add_argument("--check-response", help="check_response binary: validate every answer "
+                    "against the server's GET /openapi.json")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     manifest = json.load(open(os.path.join(a.demo, "manifest.json")))
@@ -70,6 +89,7 @@ def main():
 
     counts = collections.Counter()
     failures = []
+    answers = []  # response files, for the schema check
     try:
         with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
             for (s, name, _), result, error in pool.map(localize, jobs):
@@ -94,7 +114,10 @@ def main():
                     failures.append(f"{what}: not localized and not ambiguous "
                                     f"({result['reason']}: {result.get('detail')})")
                 counts[outcome] += 1
+                answers.append(os.path.join(a.out, f"{s['id']}_{name}.json"))
                 print(f"{what}: {outcome} ({result['timing_ms']['total']:.0f} ms)", flush=True)
+        if a.check_response:
+            failures += schema_violations(a.check_response, url, a.out, answers)
     finally:
         proc.terminate()
         proc.wait(timeout=120)
