@@ -90,11 +90,11 @@ struct LocalizerConfig {
   /// scan's own. With 5% stray points on twin drifts the descriptors found only the twin
   /// 40 m away in 13 answers (gravity-aligned, scores 0.45-0.56; the truth would have
   /// scored 0.67-0.88) and 2 (6-DoF, up to 0.67). Rechecked below 0.7 all 15 are
-  /// `ambiguous`; 22 right answers on the same twin and straight drifts become `ambiguous`
-  /// too (their twin is found), and none changes on the five feature presets (twin seeds
-  /// 1-3, straight 2, intersection 1, curved 2, Localizer seeds 1-2, four variants: 432
-  /// in-map sections; feature presets seeds 2-3, both searches: 180). At 0.6 one wrong
-  /// answer stayed. Same p50 time on the feature presets.
+  /// `ambiguous`; 17 right answers on the same twins become `ambiguous` too (their twin is
+  /// found), and none changes on the five feature presets (twin seeds 1-3, straight 2,
+  /// intersection 1, curved 2, Localizer seeds 1-2, four variants: 432 in-map sections;
+  /// feature presets seeds 2-3, both searches: 180). At 0.6 one wrong answer stayed. Same
+  /// p50 time on the feature presets.
   double drift_recheck_below = 0.7;
   /// ICP in stages of shrinking correspondence distance (m).
   double icp_coarse_distance = 1.0;
