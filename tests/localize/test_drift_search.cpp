@@ -163,6 +163,11 @@ BendScan bend_scan(bool levelled, const Walk& w = {}) {
   return b;
 }
 
+// The package's map frame from the drift's local frame (grid = local + kGridOrigin).
+Eigen::Isometry3d map_from_local(const map::MapPackage& package) {
+  return Eigen::Isometry3d(Eigen::Translation3d(kGridOrigin - package.origin()));
+}
+
 // Translation (m) and rotation (deg) between an estimate and the truth.
 std::pair<double, double> pose_error(const Eigen::Isometry3d& estimate,
                                      const Eigen::Isometry3d& truth) {
@@ -176,8 +181,7 @@ TEST(DriftSearch, FindsTheTruePoseOfAScanTheDescriptorSearchMissed) {
   std::mt19937 rng(5);
   const test::SyntheticPackage packed(as_cloud(l_drift_surface(rng)), "drift-scan");
   const auto& package = packed.package();
-  Eigen::Isometry3d T_map_local = Eigen::Isometry3d::Identity();
-  T_map_local.translation() = kGridOrigin - package->origin();
+  const Eigen::Isometry3d T_map_local = map_from_local(*package);
 
   // One scan descriptor is matched, so the descriptor search has nothing to propose.
   for (const bool gravity_aligned : {false, true}) {
@@ -217,8 +221,7 @@ TEST(DriftSearch, SettlesAScanWhoseSensorWalkedOffTheDriftsCentre) {
   std::mt19937 rng(5);
   const test::SyntheticPackage packed(as_cloud(l_drift_surface(rng)), "drift-settle");
   const auto& package = packed.package();
-  Eigen::Isometry3d T_map_local = Eigen::Isometry3d::Identity();
-  T_map_local.translation() = kGridOrigin - package->origin();
+  const Eigen::Isometry3d T_map_local = map_from_local(*package);
 
   const BendScan scan = bend_scan(false, {.left = 1.3, .height = 1.0, .range = 5.0});
   const Eigen::Isometry3d truth = T_map_local * scan.T_local_scan;

@@ -55,6 +55,18 @@ PointCloud twin_map(const std::vector<Eigen::Vector3d>& drift_points) {
   return map_cloud;
 }
 
+// The scan: the first copy within 10 m (horizontally) of T_local_scan's origin, in the
+// scan frame.
+PointCloud scan_of_first_copy(const std::vector<Eigen::Vector3d>& drift_points,
+                              const Eigen::Isometry3d& T_local_scan) {
+  PointCloud scan;
+  const Eigen::Isometry3d T_scan_local = T_local_scan.inverse();
+  for (const auto& p : drift_points)
+    if ((p - T_local_scan.translation()).head<2>().norm() < 10.0)
+      scan.points.push_back((T_scan_local * p).cast<float>());
+  return scan;
+}
+
 }  // namespace
 
 TEST(TwinDrifts, AScanOfOneCopyIsAmbiguousWithBothPlacesListed) {
@@ -69,10 +81,7 @@ TEST(TwinDrifts, AScanOfOneCopyIsAmbiguousWithBothPlacesListed) {
   Eigen::Isometry3d T_local_scan = Eigen::Isometry3d::Identity();
   T_local_scan.linear() = Eigen::AngleAxisd(30.0 * M_PI / 180, Eigen::Vector3d::UnitZ()).matrix();
   T_local_scan.translation() = centre;
-  PointCloud scan;
-  for (const auto& p : a)
-    if ((p - centre).head<2>().norm() < 10.0)
-      scan.points.push_back((T_local_scan.inverse() * p).cast<float>());
+  const PointCloud scan = scan_of_first_copy(a, T_local_scan);
   ASSERT_GT(scan.size(), 5000u);
 
   for (const bool elsewhere : {true, false}) {
@@ -111,10 +120,8 @@ TEST(TwinDrifts, AFitFoundAloneIsRecheckedAlongTheMapsDrifts) {
   const test::SyntheticPackage packed(twin_map(a), "twins-recheck");
   const auto& package = packed.package();
 
-  const Eigen::Vector3d centre(32.0, 0.0, 1.5);
-  PointCloud scan;
-  for (const auto& p : a)
-    if ((p - centre).head<2>().norm() < 10.0) scan.points.push_back((p - centre).cast<float>());
+  const PointCloud scan =
+      scan_of_first_copy(a, Eigen::Isometry3d(Eigen::Translation3d(32.0, 0.0, 1.5)));
 
   for (const double recheck : {0.0, 1.0}) {
     localize::LocalizerConfig config;
