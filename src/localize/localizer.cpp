@@ -46,6 +46,9 @@ struct Localizer::Impl {
 
   // The package builds the FPFH index once at load; the Localizer only queries it.
   const registration::FeatureIndex& features() const { return map->feature_index(); }
+  MapDescriptors descriptors() const {
+    return {map->point_index(), map->features(), map->feature_valid(), map->feature_index()};
+  }
 
   Impl(std::shared_ptr<const map::MapPackage> m, const LocalizerConfig& c)
       : map(std::move(m)),
@@ -277,6 +280,31 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
     detail::merge(refined, std::move(second.candidates), q, surface, cfg);
     verdict = judge();
     stage("drift_refine");
+  }
+  // Before a fit is called unique: where else does the map look like the place it found?
+  // Each copy of that place is a precise competitor.
+  if (verdict.localized && cfg.look_alikes.enabled && !out_of_time()) {
+    const Eigen::Isometry3d T = refined.front().icp.T_target_source;
+    std::vector<registration::Hypothesis> copies;
+    const Eigen::Vector3d middle =
+        q.origins.positions.empty()
+            ? q.centroid
+            : q.origins.positions[q.origins.positions.size() / 2].cast<double>();
+    const double radius = std::min(q.radius, cfg.look_alikes.radius);
+    for (const auto& c : look_alikes(impl_->descriptors(), T * middle, radius, cfg.matching,
+                                     cfg.ransac, cfg.look_alikes)) {
+      copies.emplace_back();
+      copies.back().T_target_source = c.T_map_map * T;
+    }
+    stage("look_alikes");
+    if (!copies.empty()) {
+      detail::Refinement third =
+          detail::refine(q, copies, surface, cfg, {[](const char*) {}, out_of_time});
+      drop_tilted(third.candidates);
+      detail::merge(refined, std::move(third.candidates), q, surface, cfg);
+      verdict = judge();
+      stage("look_alike_refine");
+    }
   }
   r.localized = verdict.localized;
   r.reason = verdict.reason;

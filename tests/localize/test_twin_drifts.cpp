@@ -12,62 +12,15 @@
 #include "adit/localize/localizer.hpp"
 #include "adit/localize/localizer_config.hpp"
 #include "synthetic_package.hpp"
+#include "twin_drift.hpp"
 
 using namespace adit;
 
-namespace {
-
-const Eigen::Vector3d kGridOrigin(300000.0, 700000.0, 100.0);
-const Eigen::Vector3d kTwinOffset(0.0, 40.0, 0.0);
-
-// Walls, floor and arched roof of a 4 m wide drift along x from 0 to `length`, with a niche,
-// a block and a side stub so that places along it differ; spacing `step`, 1 cm noise.
-std::vector<Eigen::Vector3d> drift(double length, double step, std::mt19937& rng) {
-  std::normal_distribution<double> noise(0.0, 0.01);
-  std::vector<Eigen::Vector3d> pts;
-  auto add = [&](double x, double y, double z) {
-    pts.emplace_back(x + noise(rng), y + noise(rng), z + noise(rng));
-  };
-  for (double x = 0; x <= length; x += step) {
-    const bool niche = x > 12 && x<16, stub = x> 30 && x < 34;
-    for (double u = -2.0; u <= 2.0; u += step) {
-      add(x, u, 0.0);                                       // floor
-      add(x, u, 3.5 + 0.5 * (1 - u * u / 4));               // arched roof
-      add(x, 2.0 + (niche ? 1.5 : 0.0), 1.75 + u * 0.875);  // left wall (set back at the niche)
-      if (!stub) add(x, -2.0, 1.75 + u * 0.875);            // right wall, open at the stub
-    }
-  }
-  for (double y = -2.0; y >= -8.0; y -= step)  // the stub: a 4 m wide opening, 6 m deep
-    for (double h = 0; h <= 3.5; h += step) add(30.0, y, h), add(34.0, y, h);
-  for (double z = 0; z <= 2.0; z += step)  // a block by the right wall
-    for (double t = 0; t <= 1.0; t += step) add(45.0 + t, -1.2, z), add(45.0, -2.0 + t * 0.8, z);
-  return pts;
-}
-
-// The map: the drift and its copy kTwinOffset away.
-PointCloud twin_map(const std::vector<Eigen::Vector3d>& drift_points) {
-  PointCloud map_cloud;
-  map_cloud.origin = kGridOrigin;
-  for (const auto& p : drift_points) {
-    map_cloud.points.push_back(p.cast<float>());
-    map_cloud.points.push_back((p + kTwinOffset).cast<float>());
-  }
-  return map_cloud;
-}
-
-// The scan: the first copy within 10 m (horizontally) of T_local_scan's origin, in the
-// scan frame.
-PointCloud scan_of_first_copy(const std::vector<Eigen::Vector3d>& drift_points,
-                              const Eigen::Isometry3d& T_local_scan) {
-  PointCloud scan;
-  const Eigen::Isometry3d T_scan_local = T_local_scan.inverse();
-  for (const auto& p : drift_points)
-    if ((p - T_local_scan.translation()).head<2>().norm() < 10.0)
-      scan.points.push_back((T_scan_local * p).cast<float>());
-  return scan;
-}
-
-}  // namespace
+using test::drift;
+using test::kGridOrigin;
+using test::kTwinOffset;
+using test::scan_of_first_copy;
+using test::twin_map;
 
 TEST(TwinDrifts, AScanOfOneCopyIsAmbiguousWithBothPlacesListed) {
   std::mt19937 rng(11);
@@ -112,7 +65,7 @@ TEST(TwinDrifts, AScanOfOneCopyIsAmbiguousWithBothPlacesListed) {
 }
 
 // When the descriptor search proposes one copy only (here: one RANSAC hypothesis, no second
-// search), its fit looks unique. The drift search, run on fits weaker than
+// search, no look-alike check), its fit looks unique. The drift search, run on fits weaker than
 // `drift_recheck_below`, finds the other copy and the answer becomes `ambiguous`.
 TEST(TwinDrifts, AFitFoundAloneIsRecheckedAlongTheMapsDrifts) {
   std::mt19937 rng(11);
@@ -128,6 +81,7 @@ TEST(TwinDrifts, AFitFoundAloneIsRecheckedAlongTheMapsDrifts) {
     config.search_elsewhere = false;
     config.ransac.num_hypotheses = 1;
     config.drift_recheck_below = recheck;
+    config.look_alikes.enabled = false;
     const localize::Localizer localizer(package, config);
     localize::LocalizeOptions options;
     options.gravity_aligned = true;
@@ -137,6 +91,46 @@ TEST(TwinDrifts, AFitFoundAloneIsRecheckedAlongTheMapsDrifts) {
                 r.localized, std::string(localize::reason_name(r.reason)).c_str(),
                 r.ambiguity_ratio);
     if (recheck == 0.0) {
+      EXPECT_TRUE(r.localized) << "one hypothesis alone looks unique: " << r.detail;
+      continue;
+    }
+    EXPECT_FALSE(r.localized);
+    EXPECT_EQ(r.reason, localize::Reason::ambiguous) << r.detail;
+    EXPECT_GT(r.ambiguity_ratio, 0.85);
+  }
+}
+
+// The same single fit, without the drift search's recheck: before it is called unique, the
+// map is asked where else the place it found looks alike, and its copy 40 m away, refined
+// from where it would put the scan, competes with it.
+TEST(TwinDrifts, AFitAboutToBeCalledUniqueMeetsTheMapsCopyOfItsPlace) {
+  std::mt19937 rng(11);
+  const std::vector<Eigen::Vector3d> a = drift(60.0, 0.1, rng);
+  const test::SyntheticPackage packed(twin_map(a), "twins-copies");
+  const auto& package = packed.package();
+  const Eigen::Vector3d centre(32.0, 0.0, 1.5);
+  const PointCloud scan = scan_of_first_copy(a, Eigen::Isometry3d(Eigen::Translation3d(centre)));
+  const Eigen::Vector3d truth = kGridOrigin + centre - package->origin();
+
+  for (const bool copies : {false, true}) {
+    localize::LocalizerConfig config;
+    config.search_elsewhere = false;
+    config.ransac.num_hypotheses = 1;
+    config.drift_recheck_below = 0.0;
+    config.look_alikes.enabled = copies;
+    const localize::Localizer localizer(package, config);
+    localize::LocalizeOptions options;
+    options.gravity_aligned = true;
+    options.max_hypotheses = 1;
+    const auto r = localizer.localize(scan, Trajectory{}, options);
+    ASSERT_EQ(r.hypotheses.size(), 1u);
+    const Eigen::Vector3d best = r.hypotheses.front().T_map_scan.translation();
+    const bool on_a_copy = (best - truth).norm() < 0.3 || (best - truth - kTwinOffset).norm() < 0.3;
+    std::printf("look_alikes=%d: localized=%d reason=%s ratio %.2f, best on a copy: %d\n", copies,
+                r.localized, std::string(localize::reason_name(r.reason)).c_str(),
+                r.ambiguity_ratio, on_a_copy);
+    EXPECT_TRUE(on_a_copy);
+    if (!copies) {
       EXPECT_TRUE(r.localized) << "one hypothesis alone looks unique: " << r.detail;
       continue;
     }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "adit/localize/drift_search.hpp"
+#include "adit/localize/look_alikes.hpp"
 #include "adit/localize/verdict.hpp"
 #include "adit/localize/verification.hpp"
 #include "adit/registration/downsample.hpp"
@@ -96,6 +97,19 @@ struct LocalizerConfig {
   /// feature presets seeds 2-3, both searches: 180). At 0.6 one wrong answer stayed. Same
   /// p50 time on the feature presets.
   double drift_recheck_below = 0.7;
+  /// A fit about to be `localized` meets the map's own look-alikes of its place
+  /// (look_alikes.hpp), refined from where each copy would put the scan. In the held-out
+  /// benchmark at aceb4cd, 6 of the 7 answers localized more than 1 m off were on the twin
+  /// 40 m away, and in 5 the scan's descriptors never proposed the true copy. On the
+  /// calibration sets (twin s1-3, straight s2, intersection s1, curved s2, Localizer seeds
+  /// 1-2, four variants: 432 in-map sections; five feature presets s2-3, both searches: 180)
+  /// the one wrong answer left (twin s1, VLP-16 10 m, gravity + stray points) became
+  /// `ambiguous` with its best on the truth, 15 right answers on the twins became `ambiguous`
+  /// (ratios 0.96-1.00: the copies are identical there), and nothing else changed. The search
+  /// costs a localized answer ~35-40 ms (p95 61), the refinement of copies ~50-140 ms where
+  /// there are any (19 of 146 localized answers on the look-alike set, 69 of 166 on the
+  /// feature presets, mostly slides along plain stretches).
+  LookAlikeConfig look_alikes;
   /// ICP in stages of shrinking correspondence distance (m).
   double icp_coarse_distance = 1.0;
   int icp_coarse_iterations = 15;  ///< coarse ICP runs on every hypothesis: kept short

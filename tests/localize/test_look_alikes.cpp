@@ -1,0 +1,98 @@
+// The map's own look-alikes of a place (look_alikes.hpp): a map holding one drift twice
+// finds the copy, and the transform between them, from either side; a map holding it once
+// finds none.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <stdexcept>
+
+#include "adit/localize/look_alikes.hpp"
+#include "synthetic_package.hpp"
+#include "twin_drift.hpp"
+
+using namespace adit;
+
+namespace {
+
+localize::MapDescriptors descriptors(const map::MapPackage& m) {
+  return {m.point_index(), m.features(), m.feature_valid(), m.feature_index()};
+}
+
+std::vector<localize::LookAlike> search(const map::MapPackage& m, const Eigen::Vector3d& centre,
+                                        const localize::LookAlikeConfig& config = {}) {
+  registration::MatchConfig matching;
+  matching.k = 3;
+  registration::RansacConfig ransac;
+  ransac.num_threads = 2;
+  return localize::look_alikes(descriptors(m), centre, 15.0, matching, ransac, config);
+}
+
+double angle_deg(const Eigen::Isometry3d& T) {
+  return Eigen::AngleAxisd(T.linear()).angle() * 180 / M_PI;
+}
+
+}  // namespace
+
+TEST(LookAlikes, TwinDriftsFindTheirCopyFromEitherSide) {
+  std::mt19937 rng(5);
+  const std::vector<Eigen::Vector3d> a = test::drift(60.0, 0.1, rng);
+  const test::SyntheticPackage packed(test::twin_map(a), "look-alikes-twins");
+  const map::MapPackage& m = *packed.package();
+  // The place by the stub, in the map frame, on the first copy and on the second.
+  const Eigen::Vector3d first = test::kGridOrigin + Eigen::Vector3d(32.0, 0.0, 1.5) - m.origin();
+  for (const double side : {1.0, -1.0}) {
+    const Eigen::Vector3d centre = side > 0 ? first : first + test::kTwinOffset;
+    const auto found = search(m, centre);
+    ASSERT_FALSE(found.empty()) << "side " << side;
+    const Eigen::Isometry3d& S = found.front().T_map_map;
+    // S takes the place onto its copy: a shift by the offset, no turn.
+    EXPECT_LT((S * centre - (centre + side * test::kTwinOffset)).norm(), 0.1) << "side " << side;
+    EXPECT_LT(angle_deg(S), 0.5) << "side " << side;
+    EXPECT_GT(found.front().fitness, 0.9);
+  }
+}
+
+TEST(LookAlikes, ADriftHeldOnceHasNoCopy) {
+  std::mt19937 rng(5);
+  const std::vector<Eigen::Vector3d> a = test::drift(60.0, 0.1, rng);
+  PointCloud once;
+  once.origin = test::kGridOrigin;
+  for (const auto& p : a) once.points.push_back(p.cast<float>());
+  const test::SyntheticPackage packed(once, "look-alikes-once");
+  const map::MapPackage& m = *packed.package();
+  const Eigen::Vector3d centre = test::kGridOrigin + Eigen::Vector3d(32.0, 0.0, 1.5) - m.origin();
+  EXPECT_TRUE(search(m, centre).empty());
+  // Slides along the drift put its plain walls on plain walls; the niche, the stub and the
+  // block keep them below the threshold.
+  localize::LookAlikeConfig all;
+  all.min_fitness = 0;
+  double best = 0;
+  for (const auto& f : search(m, centre, all)) best = std::max(best, f.fitness);
+  std::printf("best slide along the drift: fitness %.3f (threshold %.2f)\n", best,
+              localize::LookAlikeConfig{}.min_fitness);
+  EXPECT_LT(best, localize::LookAlikeConfig{}.min_fitness);
+  EXPECT_GT(best, 0.5) << "a slide along the same drift should still fit most of it";
+}
+
+TEST(LookAlikes, AnEmptyPlaceOrADisabledSearchFindsNothing) {
+  std::mt19937 rng(5);
+  const std::vector<Eigen::Vector3d> a = test::drift(60.0, 0.1, rng);
+  const test::SyntheticPackage packed(test::twin_map(a), "look-alikes-empty");
+  const map::MapPackage& m = *packed.package();
+  // 500 m above the mine: no surface within 15 m.
+  EXPECT_TRUE(search(m, Eigen::Vector3d(0, 0, 500)).empty());
+  localize::LookAlikeConfig off;
+  off.enabled = false;
+  const Eigen::Vector3d centre = test::kGridOrigin + Eigen::Vector3d(32.0, 0.0, 1.5) - m.origin();
+  EXPECT_TRUE(localize::look_alikes(descriptors(m), centre, 15.0, {}, {}, off).empty());
+  EXPECT_THROW(localize::look_alikes(descriptors(m), centre, 0.0, {}, {}, {}),
+               std::invalid_argument);
+  localize::LookAlikeConfig bad;
+  bad.min_fitness = 1.5;
+  EXPECT_THROW(localize::look_alikes(descriptors(m), centre, 15.0, {}, {}, bad),
+               std::invalid_argument);
+}
