@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <memory>
 #include <random>
+#include <string>
 
 #include "adit/localize/localizer.hpp"
 #include "adit/localize/localizer_config.hpp"
@@ -16,17 +17,45 @@
 
 using namespace adit;
 
-using test::drift;
 using test::kGridOrigin;
 using test::kTwinOffset;
 using test::scan_of_first_copy;
 using test::twin_map;
 
+namespace {
+
+// One drift (the same every run) and the map that holds it twice.
+struct Twins {
+  explicit Twins(const std::string& name) : drift(make_drift()), packed(twin_map(drift), name) {}
+  static std::vector<Eigen::Vector3d> make_drift() {
+    std::mt19937 rng(11);
+    return test::drift(60.0, 0.1, rng);
+  }
+  const std::shared_ptr<const map::MapPackage>& package() const { return packed.package(); }
+
+  std::vector<Eigen::Vector3d> drift;
+  test::SyntheticPackage packed;
+};
+
+// A gravity-aligned localization whose descriptor search keeps a single hypothesis (one
+// RANSAC, one hypothesis), so that its fit looks unique unless a check finds the other copy.
+localize::LocalizationResult single_fit(const std::shared_ptr<const map::MapPackage>& package,
+                                        const PointCloud& scan, localize::LocalizerConfig config) {
+  config.search_elsewhere = false;
+  config.ransac.num_hypotheses = 1;
+  const localize::Localizer localizer(package, config);
+  localize::LocalizeOptions options;
+  options.gravity_aligned = true;
+  options.max_hypotheses = 1;
+  return localizer.localize(scan, Trajectory{}, options);
+}
+
+}  // namespace
+
 TEST(TwinDrifts, AScanOfOneCopyIsAmbiguousWithBothPlacesListed) {
-  std::mt19937 rng(11);
-  const std::vector<Eigen::Vector3d> a = drift(60.0, 0.1, rng);
-  const test::SyntheticPackage packed(twin_map(a), "twins");
-  const auto& package = packed.package();
+  const Twins twins("twins");
+  const std::vector<Eigen::Vector3d>& a = twins.drift;
+  const auto& package = twins.package();
 
   // The scan: the first copy within 10 m of x = 32 (the stub and the niche's end), seen
   // from a frame turned by 30 degrees.
@@ -68,25 +97,18 @@ TEST(TwinDrifts, AScanOfOneCopyIsAmbiguousWithBothPlacesListed) {
 // search, no look-alike check), its fit looks unique. The drift search, run on fits weaker than
 // `drift_recheck_below`, finds the other copy and the answer becomes `ambiguous`.
 TEST(TwinDrifts, AFitFoundAloneIsRecheckedAlongTheMapsDrifts) {
-  std::mt19937 rng(11);
-  const std::vector<Eigen::Vector3d> a = drift(60.0, 0.1, rng);
-  const test::SyntheticPackage packed(twin_map(a), "twins-recheck");
-  const auto& package = packed.package();
+  const Twins twins("twins-recheck");
+  const std::vector<Eigen::Vector3d>& a = twins.drift;
+  const auto& package = twins.package();
 
   const PointCloud scan =
       scan_of_first_copy(a, Eigen::Isometry3d(Eigen::Translation3d(32.0, 0.0, 1.5)));
 
   for (const double recheck : {0.0, 1.0}) {
     localize::LocalizerConfig config;
-    config.search_elsewhere = false;
-    config.ransac.num_hypotheses = 1;
     config.drift_recheck_below = recheck;
     config.look_alikes.enabled = false;
-    const localize::Localizer localizer(package, config);
-    localize::LocalizeOptions options;
-    options.gravity_aligned = true;
-    options.max_hypotheses = 1;
-    const auto r = localizer.localize(scan, Trajectory{}, options);
+    const auto r = single_fit(package, scan, config);
     std::printf("drift_recheck_below=%.1f: localized=%d reason=%s ratio %.2f\n", recheck,
                 r.localized, std::string(localize::reason_name(r.reason)).c_str(),
                 r.ambiguity_ratio);
@@ -104,25 +126,18 @@ TEST(TwinDrifts, AFitFoundAloneIsRecheckedAlongTheMapsDrifts) {
 // map is asked where else the place it found looks alike, and its copy 40 m away, refined
 // from where it would put the scan, competes with it.
 TEST(TwinDrifts, AFitAboutToBeCalledUniqueMeetsTheMapsCopyOfItsPlace) {
-  std::mt19937 rng(11);
-  const std::vector<Eigen::Vector3d> a = drift(60.0, 0.1, rng);
-  const test::SyntheticPackage packed(twin_map(a), "twins-copies");
-  const auto& package = packed.package();
+  const Twins twins("twins-copies");
+  const std::vector<Eigen::Vector3d>& a = twins.drift;
+  const auto& package = twins.package();
   const Eigen::Vector3d centre(32.0, 0.0, 1.5);
   const PointCloud scan = scan_of_first_copy(a, Eigen::Isometry3d(Eigen::Translation3d(centre)));
   const Eigen::Vector3d truth = kGridOrigin + centre - package->origin();
 
   for (const bool copies : {false, true}) {
     localize::LocalizerConfig config;
-    config.search_elsewhere = false;
-    config.ransac.num_hypotheses = 1;
     config.drift_recheck_below = 0.0;
     config.look_alikes.enabled = copies;
-    const localize::Localizer localizer(package, config);
-    localize::LocalizeOptions options;
-    options.gravity_aligned = true;
-    options.max_hypotheses = 1;
-    const auto r = localizer.localize(scan, Trajectory{}, options);
+    const auto r = single_fit(package, scan, config);
     ASSERT_EQ(r.hypotheses.size(), 1u);
     const Eigen::Vector3d best = r.hypotheses.front().T_map_scan.translation();
     const bool on_a_copy = (best - truth).norm() < 0.3 || (best - truth - kTwinOffset).norm() < 0.3;
