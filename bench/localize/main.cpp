@@ -381,7 +381,7 @@ int main(int argc, char** argv) {
   app.add_option("--set", o.overrides,
                  "NAME=VALUE: change one Localizer setting for this run (repeatable; an unknown "
                  "NAME lists the known ones), e.g. --set fine_score_ratio=0 --set "
-                 "search_elsewhere=1");
+                 "search_elsewhere=0");
   CLI11_PARSE(app, argc, argv);
   try {
     return run(o);

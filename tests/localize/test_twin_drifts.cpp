@@ -86,7 +86,7 @@ TEST(TwinDrifts, AScanOfOneCopyIsAmbiguousWithBothPlacesListed) {
         elsewhere, r.localized, std::string(localize::reason_name(r.reason)).c_str(),
         r.ambiguity_ratio, r.hypotheses.size(), near_truth ? "listed" : "missing",
         near_twin ? "listed" : "missing");
-    // Either way: the second RANSAC (off by default) or the look-alike check (on) lists both.
+    // Either way: the second RANSAC or the look-alike check lists both.
     EXPECT_FALSE(r.localized);
     EXPECT_EQ(r.reason, localize::Reason::ambiguous);
     EXPECT_TRUE(near_truth && near_twin) << "both copies must be among the hypotheses";

@@ -73,13 +73,15 @@ struct LocalizerConfig {
   /// 1, 2; 18 sections, 6-DoF) two scans were localized on the twin 40 m away and, on the
   /// straight featureless drift, one reversed 77 m off; with the second search all three
   /// are `ambiguous`. Shares 1.0 and 0.4 gave the same outcomes.
-  /// Off since the look-alike check (`look_alikes` below) proposes the copy of a found place
-  /// directly: with both this and the drift search's recheck off, the calibration sets
-  /// (432 look-alike and 180 feature-preset sections) gave no wrong answer, one right answer
-  /// fewer (intersection s1, iPad 10 m, 6-DoF: `no_overlap`), one loose fit `no_overlap`,
-  /// two `ambiguous` straight-drift answers `degenerate`, and p50 fell 25-30% (feature
-  /// presets 858 -> 611 ms 6-DoF, 941 -> 668 ms gravity-aligned).
-  bool search_elsewhere = false;
+  /// With the look-alike check (`look_alikes` below), which proposes the copy of a found
+  /// place directly, this no longer decides a wrong answer: with both this and the drift
+  /// search's recheck off, the calibration sets (432 look-alike and 180 feature-preset
+  /// sections) gave no wrong answer and p50 fell 25-30%, but one right answer was lost
+  /// (intersection s1, iPad 10 m, 6-DoF). On the iPad sections of five feature presets
+  /// (seeds 1-3, Localizer seeds 1-2, 84 per search) this search alone gives back 2 right
+  /// answers (6-DoF, 48 -> 50) and 1 (gravity-aligned, 55 -> 56), as many as with the recheck
+  /// on too, for ~15-25 ms of RANSAC; the recheck's ~130 ms are what the p50 lost.
+  bool search_elsewhere = true;
   double elsewhere_margin = 5.0;
   int elsewhere_hypotheses = 4;
   double elsewhere_share = 0.4;
@@ -102,7 +104,7 @@ struct LocalizerConfig {
   /// intersection 1, curved 2, Localizer seeds 1-2, four variants: 432 in-map sections;
   /// feature presets seeds 2-3, both searches: 180). At 0.6 one wrong answer stayed. Same
   /// p50 time on the feature presets. Off (0) since the look-alike check: see
-  /// `search_elsewhere` for what turning both off measured.
+  /// `search_elsewhere` for what turning it off measured.
   double drift_recheck_below = 0.0;
   /// A fit about to be `localized` meets the map's own look-alikes of its place
   /// (look_alikes.hpp), refined from where each copy would put the scan. In the held-out
