@@ -283,7 +283,7 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
   }
   // Before a fit is called unique: where else does the map look like the place it found?
   // Each copy of that place is a precise competitor.
-  if (verdict.localized && cfg.look_alikes.enabled && !out_of_time()) {
+  if (verdict.localized && cfg.look_alikes.enabled && q.radius > 0 && !out_of_time()) {
     const Eigen::Isometry3d T = refined.front().icp.T_target_source;
     std::vector<registration::Hypothesis> copies;
     const Eigen::Vector3d middle =
