@@ -21,7 +21,8 @@ std::vector<LookAlike> look_alikes(const MapDescriptors& map, const Eigen::Vecto
   std::vector<int> place;
   for (const auto& n : near)
     if (map.valid[static_cast<std::size_t>(n.index)]) place.push_back(n.index);
-  std::sort(place.begin(), place.end());  // the map's order, so the thinning is spatial
+  // Thinned in the map's own order, which favours no distance from the centre.
+  std::sort(place.begin(), place.end());
   if (config.max_features > 0 && static_cast<int>(place.size()) > config.max_features) {
     std::vector<int> kept;
     const double step = static_cast<double>(place.size()) / config.max_features;

@@ -37,7 +37,7 @@ struct DriftSearchConfig {
   /// Settled, the best is the truth (0.09 m, 0.35 deg; `ambiguous` at ratio 0.70). On the
   /// calibration sets `no_overlap` answers became `ambiguous` (look-alikes: 6-DoF 13 -> 6,
   /// with stray points 47 -> 32, gravity-aligned 4 -> 2; feature presets 8 -> 6, 4 -> 3),
-  /// no answer became wrong and none right one changed. A refused scan pays ~0.1 s more.
+  /// no answer became wrong and no right one changed. A refused scan pays ~0.1 s more.
   int settle_candidates = 500;
   double settle_voxel = 0.5;        ///< m, cells whose planes score a settling candidate
   double settle_normal_deg = 30.0;  ///< ... counted only where they face as the point does
