@@ -32,8 +32,7 @@ struct Localizer::Impl {
     for (const auto& p : drift_places)
       if (region.contains(p.centre.cast<float>())) places.push_back(p);
     DriftQuery dq{q.coarse, q.coarse_normals, q.coarse_icp, q.centroid.cast<float>(), {}, {}};
-    if (!q.origins.positions.empty())
-      dq.sensor = q.origins.positions[q.origins.positions.size() / 2];
+    if (!q.origins.positions.empty()) dq.sensor = q.middle().cast<float>();
     dq.rival_of = rival_of;
     const DriftMap dm{places, map->point_index(), normals, drift_surface, drift_planes};
     std::vector<registration::Hypothesis> out;
@@ -286,12 +285,8 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
   if (verdict.localized && cfg.look_alikes.enabled && q.radius > 0 && !out_of_time()) {
     const Eigen::Isometry3d T = refined.front().icp.T_target_source;
     std::vector<registration::Hypothesis> copies;
-    const Eigen::Vector3d middle =
-        q.origins.positions.empty()
-            ? q.centroid
-            : q.origins.positions[q.origins.positions.size() / 2].cast<double>();
     const double radius = std::min(q.radius, cfg.look_alikes.radius);
-    for (const auto& c : look_alikes(impl_->descriptors(), T * middle, radius, cfg.matching,
+    for (const auto& c : look_alikes(impl_->descriptors(), T * q.middle(), radius, cfg.matching,
                                      cfg.ransac, cfg.look_alikes)) {
       copies.emplace_back();
       copies.back().T_target_source = c.T_map_map * T;

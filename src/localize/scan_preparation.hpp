@@ -22,6 +22,12 @@ struct PreparedScan {
   std::string orientation;     ///< "trajectory" or "interior"
   double points_per_cell = 1;  ///< fine points per correlation cell
   double ms_downsample = 0, ms_normals = 0, ms_fpfh = 0;
+  /// The middle trajectory position (offset frame), without a trajectory the centroid.
+  Eigen::Vector3d middle() const {
+    return origins.positions.empty()
+               ? centroid
+               : origins.positions[origins.positions.size() / 2].cast<double>();
+  }
 };
 
 PreparedScan prepare_scan(const PointCloud& scan, const Trajectory& trajectory,
