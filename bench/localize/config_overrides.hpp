@@ -29,6 +29,7 @@ inline const std::map<std::string, Setter>& config_setters() {
       {"icp_coarse_max_points", set(&C::icp_coarse_max_points)},
       {"icp_max_points", set(&C::icp_max_points)},
       {"gravity_min_iterations", set(&C::gravity_min_iterations)},
+      {"gravity_tilt_sigma_deg", set(&C::gravity_tilt_sigma_deg)},
       {"max_fine_hypotheses", set(&C::max_fine_hypotheses)},
       {"fine_score_ratio", set(&C::fine_score_ratio)},
       {"search_elsewhere", set(&C::search_elsewhere)},

@@ -13,7 +13,8 @@
 // --noise-factor F adds isotropic Gaussian noise so that the total range noise is F times
 // the sensor's (sigma_add = sigma * sqrt(F^2 - 1)); --outliers P adds uniform points in
 // the scan's bounding box so that a share P of the result are outliers. --gravity-aligned
-// levels each scan by its true roll and pitch first (as an IMU would; see level_scan).
+// levels each scan by its true roll and pitch first, give or take an IMU's levelling error
+// (--level-error-deg, sigma per horizontal axis; see level_scan).
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -30,6 +31,7 @@
 #include <numbers>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "adit/io/read.hpp"
@@ -54,6 +56,7 @@ struct Options {
   std::uint64_t seed = 1;
   double noise_factor = 1;
   double outliers = 0;
+  double level_error_deg = 0.1;  ///< sigma per axis of the levelling's tilt error
   double success_t_m = 0.3, success_r_deg = 2.0;
   std::vector<std::string> overrides;  ///< --set NAME=VALUE, applied to the LocalizerConfig
 };
@@ -153,22 +156,32 @@ double truth_support(const adit::PointCloud& scan, const Eigen::Isometry3d& T_gr
 // A gravity-aligned claim means the scan's z is up. A sensor whose scan frame is pitched
 // (the iPad's first pose) would level its cloud with its IMU's gravity before sending it;
 // here the tilt is taken from the ground truth: R_truth = Rz(yaw) * R_tilt, and the scan,
-// its trajectory and the truth are rotated by R_tilt. Returns the tilt removed, degrees.
-double level_scan(adit::PointCloud& scan, adit::Trajectory& traj, Eigen::Isometry3d& T_grid_truth) {
+// its trajectory and the truth are rotated by E * R_tilt, E a small random tilt (sigma
+// `error_deg` about each horizontal axis, seeded), since no IMU levels exactly. Returns
+// the tilt removed and the levelling error left, degrees.
+std::pair<double, double> level_scan(adit::PointCloud& scan, adit::Trajectory& traj,
+                                     Eigen::Isometry3d& T_grid_truth, double error_deg,
+                                     std::uint64_t seed) {
   const Eigen::Matrix3d R = T_grid_truth.linear();
   const double yaw = std::atan2(R(1, 0), R(0, 0));
   const Eigen::Matrix3d R_tilt = Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()) * R;
   const double tilt = Eigen::AngleAxisd(R_tilt).angle() * 180.0 / std::numbers::pi;
-  if (tilt < 1e-9) return 0;
-  const Eigen::Matrix3f Rf = R_tilt.cast<float>();
-  const Eigen::Vector3d new_origin = R_tilt * scan.origin;
-  for (auto& p : scan.points) p = Rf * p;
+  std::mt19937_64 rng(seed ^ 0x1e7e1ULL);
+  std::normal_distribution<double> g(0.0, error_deg * std::numbers::pi / 180.0);
+  const Eigen::Vector3d e(g(rng), g(rng), 0.0);
+  const Eigen::Matrix3d E = e.norm() > 0
+                                ? Eigen::AngleAxisd(e.norm(), e.normalized()).toRotationMatrix()
+                                : Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d L = E * R_tilt;
+  const Eigen::Matrix3f Lf = L.cast<float>();
+  const Eigen::Vector3d new_origin = L * scan.origin;
+  for (auto& p : scan.points) p = Lf * p;
   scan.origin = new_origin;
   Eigen::Isometry3d T_level = Eigen::Isometry3d::Identity();
-  T_level.linear() = R_tilt;
+  T_level.linear() = L;
   for (auto& pose : traj.poses) pose.T = T_level * pose.T;
   T_grid_truth = T_grid_truth * T_level.inverse();
-  return tilt;
+  return {tilt, e.norm() * 180.0 / std::numbers::pi};
 }
 
 json run_section(const adit::localize::Localizer& loc, const json& sec, const json& manifest,
@@ -196,7 +209,13 @@ json run_section(const adit::localize::Localizer& loc, const json& sec, const js
     sigma = manifest["sensors"][sec["sensor"].get<std::string>()].value("range_sigma_m", 0.0);
   r["truth_support"] = truth_support(scan, T_grid_truth, loc.map());
   degrade(scan, sigma, o, sec_seed);
-  r["leveled_deg"] = o.gravity_aligned ? level_scan(scan, traj, T_grid_truth) : 0.0;
+  r["leveled_deg"] = 0.0;
+  r["level_error_deg"] = 0.0;
+  if (o.gravity_aligned) {
+    const auto [tilt, error] = level_scan(scan, traj, T_grid_truth, o.level_error_deg, sec_seed);
+    r["leveled_deg"] = tilt;
+    r["level_error_deg"] = error;
+  }
   r["read_ms"] = ms_since(t_read);
   r["scan_points"] = scan.size();
   r["trajectory_poses"] = traj.size();
@@ -327,7 +346,8 @@ int run(const Options& o) {
   out["manifest"] = fs::absolute(o.manifest).string();
   out["options"] = {{"gravity_aligned", o.gravity_aligned}, {"prior_radius_m", o.prior_radius_m},
                     {"prior_offset_m", o.prior_offset_m},   {"seed", o.seed},
-                    {"noise_factor", o.noise_factor},       {"outliers", o.outliers}};
+                    {"noise_factor", o.noise_factor},       {"outliers", o.outliers},
+                    {"level_error_deg", o.level_error_deg}};
   json results = json::array();
   for (const auto& sec : manifest.at("sections")) {
     const std::string id = sec.at("id").get<std::string>();
@@ -374,6 +394,10 @@ int main(int argc, char** argv) {
   app.add_option("--prior-offset", o.prior_offset_m, "prior centre displaced from the truth, m")
       ->check(CLI::Range(0.0, 1e6));
   app.add_option("--seed", o.seed, "Localizer and degradation seed")->capture_default_str();
+  app.add_option("--level-error-deg", o.level_error_deg,
+                 "with --gravity-aligned: sigma of the levelling's tilt error per axis, deg")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
   app.add_option("--noise-factor", o.noise_factor, "total range noise / sensor's (>= 1)")
       ->check(CLI::Range(1.0, 100.0));
   app.add_option("--outliers", o.outliers, "share of uniform outlier points added")

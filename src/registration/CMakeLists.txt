@@ -12,3 +12,7 @@ adit_component(registration
   PUBLIC_LIBS adit_io Eigen3::Eigen
   PRIVATE_LIBS ${PCL_LIBRARIES} flann::flann_cpp lz4)
 target_include_directories(adit_registration SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+
+# RANSAC's inlier count is its inner loop: let -O2 vectorise it (the default "very cheap"
+# model refuses a loop of unknown length).
+set_source_files_properties(registration/ransac.cpp PROPERTIES COMPILE_OPTIONS "-fvect-cost-model=dynamic")

@@ -112,6 +112,22 @@ Accum evaluate(const Points& source, const PointIndex& target, const Normals& no
   return total;
 }
 
+// The tilt prior's two residuals, the x and y of a = R e_z, with their Jacobians in the
+// left perturbation (d a = w x a), weighed by (rms / tilt_sigma)^2.
+void add_tilt_prior(Accum& acc, const Eigen::Matrix3d& R, const IcpConfig& cfg) {
+  if (!(cfg.tilt_sigma > 0.0) || acc.n == 0) return;
+  const Eigen::Vector3d a = R.col(2);
+  const double rms = std::max(std::sqrt(acc.sq / static_cast<double>(acc.n)), 0.01);
+  const double lambda = (rms / cfg.tilt_sigma) * (rms / cfg.tilt_sigma);
+  Vector6d jx, jy;
+  jx << 0, 0, 0, 0, a.z(), -a.y();
+  jy << 0, 0, 0, -a.z(), 0, a.x();
+  const Matrix6d JtJ = jx * jx.transpose() + jy * jy.transpose();
+  acc.H.noalias() += lambda * JtJ;
+  acc.g.noalias() += lambda * (a.x() * jx + a.y() * jy);
+  acc.info.noalias() += lambda * JtJ;
+}
+
 void validate(const Points& source, const PointIndex& target, const Normals& normals,
               const IcpConfig& cfg) {
   if (source.empty()) throw std::invalid_argument("align_icp: source is empty");
@@ -127,6 +143,8 @@ void validate(const Points& source, const PointIndex& target, const Normals& nor
   if (!(cfg.relative_rmse >= 0.0)) throw std::invalid_argument("align_icp: relative_rmse < 0");
   if (cfg.kernel != RobustKernel::none && !(cfg.kernel_scale > 0.0))
     throw std::invalid_argument("align_icp: kernel_scale must be positive");
+  if (!(cfg.tilt_sigma >= 0.0) || !std::isfinite(cfg.tilt_sigma))
+    throw std::invalid_argument("align_icp: tilt_sigma must be finite and >= 0");
   for (std::size_t i = 0; i < source.size(); ++i)
     if (!source[i].allFinite())
       throw std::invalid_argument("align_icp: source point " + std::to_string(i) +
@@ -154,6 +172,7 @@ IcpResult align_icp(const Points& source, const PointIndex& target, const Normal
   IcpResult out;
   Eigen::Isometry3d T = T_init;
   Accum cur = evaluate(source, target, target_normals, T, config);
+  add_tilt_prior(cur, T.linear(), config);
   for (int it = 0; it < config.max_iterations && cur.n >= kMinInliers; ++it) {
     // A tiny Levenberg term keeps steps bounded along unconstrained directions (a drift's axis).
     Matrix6d H = cur.H;
@@ -169,6 +188,7 @@ IcpResult align_icp(const Points& source, const PointIndex& target, const Normal
     next.translation() = T.translation() + delta.head<3>();
     Accum nxt = evaluate(source, target, target_normals, next, config);
     if (nxt.n < kMinInliers) break;
+    add_tilt_prior(nxt, next.linear(), config);
     T = next;
     ++out.iterations;
     const double rmse0 = std::sqrt(cur.sq / static_cast<double>(cur.n));

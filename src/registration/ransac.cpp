@@ -40,6 +40,8 @@ struct BlockOut {
 
 struct Problem {
   Eigen::Matrix3Xf src, dst;  // correspondence endpoints, column per correspondence
+  // The same endpoints one coordinate per array, for the inlier count (vectorised).
+  std::array<std::vector<float>, 3> src_xyz, dst_xyz;
   int n = 0;
 };
 
@@ -82,11 +84,20 @@ bool fit_6dof(const int* idx, int k, const Problem& P, Eigen::Isometry3d& T) {
   return true;
 }
 
+// Every sample that passes the cheap checks pays for this over all correspondences: it is
+// most of a gravity-aligned search's time, so it is written for the vectoriser.
 int count_inliers(const Problem& P, const Eigen::Isometry3d& T, float d2) {
   const Eigen::Matrix3f R = T.linear().cast<float>();
   const Eigen::Vector3f t = T.translation().cast<float>();
+  const float *sx = P.src_xyz[0].data(), *sy = P.src_xyz[1].data(), *sz = P.src_xyz[2].data();
+  const float *dx = P.dst_xyz[0].data(), *dy = P.dst_xyz[1].data(), *dz = P.dst_xyz[2].data();
   int count = 0;
-  for (int i = 0; i < P.n; ++i) count += ((R * P.src.col(i) + t) - P.dst.col(i)).squaredNorm() < d2;
+  for (int i = 0; i < P.n; ++i) {
+    const float ex = R(0, 0) * sx[i] + R(0, 1) * sy[i] + R(0, 2) * sz[i] + t.x() - dx[i];
+    const float ey = R(1, 0) * sx[i] + R(1, 1) * sy[i] + R(1, 2) * sz[i] + t.y() - dy[i];
+    const float ez = R(2, 0) * sx[i] + R(2, 1) * sy[i] + R(2, 2) * sz[i] + t.z() - dz[i];
+    count += ex * ex + ey * ey + ez * ez < d2 ? 1 : 0;
+  }
   return count;
 }
 
@@ -286,6 +297,14 @@ RansacResult ransac(const Points& source, const PointIndex& target,
   }
   if (!P.src.allFinite() || !P.dst.allFinite())
     throw std::invalid_argument("ransac: correspondence endpoints are not finite");
+  for (int c = 0; c < 3; ++c) {
+    P.src_xyz[c].resize(static_cast<std::size_t>(P.n));
+    P.dst_xyz[c].resize(static_cast<std::size_t>(P.n));
+    for (int i = 0; i < P.n; ++i) {
+      P.src_xyz[c][static_cast<std::size_t>(i)] = P.src(c, i);
+      P.dst_xyz[c][static_cast<std::size_t>(i)] = P.dst(c, i);
+    }
+  }
 
   const Points validation_points = evenly_spaced(source, config.max_validation_points);
 

@@ -173,6 +173,10 @@ struct LocalizerConfig {
   double merge_rotation_deg = 5.0;
   /// A gravity-aligned claim is refused when the refined pose tilts the scan more (deg).
   double max_gravity_tilt_deg = 3.0;
+  /// With gravity_aligned every ICP holds the scan's z axis up to this standard deviation
+  /// (deg; 0: free tilt), as an IMU's levelling would. An iPad sees a strip of wall 5 m deep:
+  /// its roll and pitch are what the geometry fixes worst.
+  double gravity_tilt_sigma_deg = 0.2;
   VerificationConfig verification;
   VerdictConfig verdict;
 };

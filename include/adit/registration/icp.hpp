@@ -22,6 +22,10 @@ struct IcpConfig {
   RobustKernel kernel = RobustKernel::none;
   double kernel_scale = 0.1;  ///< m, width of the robust kernel
   int num_threads = 1;        ///< result does not depend on it
+  /// > 0: the source's z axis is known to be the target's (a gravity-aligned scan) to this
+  /// standard deviation (rad). The tilt of R e_z becomes two residuals weighed against the
+  /// point residuals by their RMS (floored at 1 cm), and `information` includes them.
+  double tilt_sigma = 0.0;
   InformationConfig information;
 };
 
