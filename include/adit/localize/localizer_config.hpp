@@ -174,8 +174,15 @@ struct LocalizerConfig {
   /// A gravity-aligned claim is refused when the refined pose tilts the scan more (deg).
   double max_gravity_tilt_deg = 3.0;
   /// With gravity_aligned every ICP holds the scan's z axis up to this standard deviation
-  /// (deg; 0: free tilt), as an IMU's levelling would. An iPad sees a strip of wall 5 m deep:
-  /// its roll and pitch are what the geometry fixes worst.
+  /// (deg; 0: free tilt), as the sender's IMU levelled it. An iPad sees a strip of wall 5 m
+  /// deep and little floor or roof: its roll and pitch are what its geometry fixes worst.
+  /// Point-to-plane ICP started at the true pose of curved_drift s2's three iPad sections
+  /// settles 0.2-0.5 deg off against maps of 0.5, 0.25 and 0.15 m voxels alike, its VLP-16
+  /// and ZEB-REVO sections within 0.1 deg, so a finer map does not help; the IMU does. On
+  /// the iPad sections of five feature presets (seeds 1-3, Localizer seeds 1-2: 90, levelled
+  /// by the bench with a 0.1 deg error) correct answers rose 58 -> 76 and those localized
+  /// outside 0.1 m / 0.5 deg fell 21 -> 3; on the first 42, 0.5 deg gave 37 (0.2: 38, off:
+  /// 30). VLP-16 and ZEB-REVO (42 sections) and negatives (14) did not change.
   double gravity_tilt_sigma_deg = 0.2;
   VerificationConfig verification;
   VerdictConfig verdict;
