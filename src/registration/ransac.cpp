@@ -84,8 +84,8 @@ bool fit_6dof(const int* idx, int k, const Problem& P, Eigen::Isometry3d& T) {
   return true;
 }
 
-// Every sample that passes the cheap checks pays for this over all correspondences: it is
-// most of a gravity-aligned search's time, so it is written for the vectoriser.
+// Every sample that passes the cheap checks pays for this over all correspondences (2-point
+// gravity-aligned samples pass them more often than 3-point ones): written for the vectoriser.
 int count_inliers(const Problem& P, const Eigen::Isometry3d& T, float d2) {
   const Eigen::Matrix3f R = T.linear().cast<float>();
   const Eigen::Vector3f t = T.translation().cast<float>();
