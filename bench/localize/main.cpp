@@ -212,7 +212,13 @@ json run_section(const adit::localize::Localizer& loc, const json& sec, const js
   r["leveled_deg"] = 0.0;
   r["level_error_deg"] = 0.0;
   if (o.gravity_aligned) {
-    const auto [tilt, error] = level_scan(scan, traj, T_grid_truth, o.level_error_deg, sec_seed);
+    // Seeded by the scenario too: section ids repeat from one scenario to the next.
+    const std::string scenario = manifest.contains("generator")
+                                     ? manifest["generator"].value("preset", "") + "_s" +
+                                           std::to_string(manifest["generator"].value("seed", 0))
+                                     : "";
+    const std::uint64_t level_seed = sec_seed ^ (std::hash<std::string>{}(scenario)*31u);
+    const auto [tilt, error] = level_scan(scan, traj, T_grid_truth, o.level_error_deg, level_seed);
     r["leveled_deg"] = tilt;
     r["level_error_deg"] = error;
   }

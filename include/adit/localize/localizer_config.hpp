@@ -180,9 +180,9 @@ struct LocalizerConfig {
   /// settles 0.2-0.5 deg off against maps of 0.5, 0.25 and 0.15 m voxels alike, its VLP-16
   /// and ZEB-REVO sections within 0.1 deg, so a finer map does not help; the IMU does. On
   /// the iPad sections of five feature presets (seeds 1-3, Localizer seeds 1-2: 90, levelled
-  /// by the bench with a 0.1 deg error) correct answers rose 58 -> 76 and those localized
-  /// outside 0.1 m / 0.5 deg fell 21 -> 3; on the first 42, 0.5 deg gave 37 (0.2: 38, off:
-  /// 30). VLP-16 and ZEB-REVO (42 sections) and negatives (14) did not change.
+  /// by the bench with a 0.1 deg error) correct answers were 65 (off), 77 (0.2), 73 (0.5),
+  /// those localized outside 0.1 m / 0.5 deg 14, 3, 5, none wrong by more than 1 m. VLP-16
+  /// and ZEB-REVO sections (42) and negatives (14) did not change.
   double gravity_tilt_sigma_deg = 0.2;
   VerificationConfig verification;
   VerdictConfig verdict;
