@@ -131,7 +131,8 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile)
       ->needs(frames_opt);
   loc->add_flag("--gravity-aligned", args.gravity_aligned,
-                "The scan's z axis is up: search x, y, z and yaw only");
+                "The scan's z axis is up (levelled by an IMU to about 0.2 deg): search x, y, "
+                "z and yaw only; ICP holds the tilt to that");
   loc->add_option("--prior", args.prior, "E,N,H,R: search within R metres of grid point E,N,H");
   loc->add_option("--format", args.format, "Scan format (las, pcd, ply, xyz); default: detect");
   loc->add_option("--max-hypotheses", args.max_hypotheses, "Distinct candidates returned")

@@ -19,7 +19,7 @@ constexpr const char* kDocument = R"json({
         "parameters": [
           {"$ref": "#/components/parameters/map"},
           {"name": "format", "in": "query", "schema": {"type": "string", "enum": ["las", "laz", "pcd", "ply", "xyz", "csv", "txt", "pts", "e57"]}, "description": "Overrides format detection. LAZ and E57 are refused with 415."},
-          {"name": "gravity_aligned", "in": "query", "schema": {"type": "boolean"}, "description": "The scan's z axis is up: search x, y, z and yaw only."},
+          {"name": "gravity_aligned", "in": "query", "schema": {"type": "boolean"}, "description": "The scan's z axis is up (levelled by an IMU to about 0.2 deg): search x, y, z and yaw only; ICP holds the tilt to that."},
           {"name": "prior", "in": "query", "schema": {"type": "string", "pattern": "^[^,]+,[^,]+,[^,]+,[^,]+$"}, "description": "E,N,H,R: grid easting, northing, height and a search radius, metres."},
           {"name": "zone", "in": "query", "schema": {"type": "string"}, "description": "Restrict the search to a named zone of the map package."},
           {"name": "max_hypotheses", "in": "query", "schema": {"type": "integer", "minimum": 1, "maximum": 100}, "description": "Distinct candidates returned (default 5)."},
