@@ -30,6 +30,7 @@ inline const std::map<std::string, Setter>& config_setters() {
       {"icp_max_points", set(&C::icp_max_points)},
       {"gravity_min_iterations", set(&C::gravity_min_iterations)},
       {"gravity_tilt_sigma_deg", set(&C::gravity_tilt_sigma_deg)},
+      {"rematch_checks_factor", set(&C::rematch_checks_factor)},
       {"max_fine_hypotheses", set(&C::max_fine_hypotheses)},
       {"fine_score_ratio", set(&C::fine_score_ratio)},
       {"search_elsewhere", set(&C::search_elsewhere)},

@@ -197,14 +197,17 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
                         std::to_string(q.coarse.size()) + " voxels lack a normal)");
 
   // 2. Correspondences in feature space, restricted to the prior region.
-  registration::Correspondences matches = impl_->features().match(
-      q.features.features, matched_subset(q.features.valid, cfg.max_matched_features),
-      cfg.matching);
   const auto& map_points = map.point_index().points();
-  if (region.restricted)
-    std::erase_if(matches, [&](const registration::Correspondence& c) {
-      return !region.contains(map_points[static_cast<std::size_t>(c.target)]);
-    });
+  auto match = [&](const registration::MatchConfig& mc) {
+    registration::Correspondences m = impl_->features().match(
+        q.features.features, matched_subset(q.features.valid, cfg.max_matched_features), mc);
+    if (region.restricted)
+      std::erase_if(m, [&](const registration::Correspondence& c) {
+        return !region.contains(map_points[static_cast<std::size_t>(c.target)]);
+      });
+    return m;
+  };
+  const registration::Correspondences matches = match(cfg.matching);
   stage("matching");
   if (out_of_time()) return finish(Reason::timeout, "timed out after feature matching");
 
@@ -215,19 +218,23 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
   rc.seed = options.seed;
   if (options.gravity_aligned) rc.min_iterations = cfg.gravity_min_iterations;
   rc.num_hypotheses = std::max(rc.num_hypotheses, options.max_hypotheses);
-  auto coarse = registration::ransac(q.coarse, map.point_index(), matches, rc);
-  if (cfg.search_elsewhere && !coarse.hypotheses.empty()) {
-    const auto more = search_elsewhere(q, map.point_index(), matches,
-                                       coarse.hypotheses.front().T_target_source, rc, cfg);
-    coarse.hypotheses.insert(coarse.hypotheses.end(), more.begin(), more.end());
-  }
+  auto search = [&](const registration::Correspondences& m) {
+    auto coarse = registration::ransac(q.coarse, map.point_index(), m, rc);
+    if (cfg.search_elsewhere && !coarse.hypotheses.empty()) {
+      const auto more = search_elsewhere(q, map.point_index(), m,
+                                         coarse.hypotheses.front().T_target_source, rc, cfg);
+      coarse.hypotheses.insert(coarse.hypotheses.end(), more.begin(), more.end());
+    }
+    return std::move(coarse.hypotheses);
+  };
+  const std::vector<registration::Hypothesis> hypotheses = search(matches);
   stage("ransac");
   if (out_of_time()) return finish(Reason::timeout, "timed out after RANSAC");
 
   // 4. ICP on each, coarse to fine, and verification.
   const detail::MapSurface surface{map.point_index(), impl_->normals, impl_->occupancy};
   const detail::RefineHooks hooks{[&](const char* name) { stage(name); }, out_of_time};
-  detail::Refinement first = detail::refine(q, coarse.hypotheses, surface, cfg, hooks);
+  detail::Refinement first = detail::refine(q, hypotheses, surface, cfg, hooks);
   if (first.timed_out) return finish(Reason::timeout, "timed out after coarse ICP");
   std::vector<Refined> refined = std::move(first.candidates);
 
@@ -265,6 +272,23 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
     return decide(vin, cfg.verdict);
   };
   Verdict verdict = judge();
+
+  // Nothing found fits: the approximate FPFH search may have missed the scan's place (which
+  // neighbours a query meets depends on the package's randomized kd-trees). Match again,
+  // visiting more leaves, before the drift search.
+  if (verdict.reason == Reason::no_overlap && cfg.rematch_checks_factor > 1 &&
+      cfg.matching.checks > 0 && !out_of_time()) {
+    registration::MatchConfig harder = cfg.matching;
+    harder.checks *= cfg.rematch_checks_factor;
+    const auto again = search(match(harder));
+    stage("rematch");
+    detail::Refinement second =
+        detail::refine(q, again, surface, cfg, {[](const char*) {}, out_of_time});
+    drop_tilted(second.candidates);
+    detail::merge(refined, std::move(second.candidates), q, surface, cfg);
+    verdict = judge();
+    stage("rematch_refine");
+  }
 
   // Nothing found fits, or only weakly: the descriptors may have missed a plain drift, or
   // found a look-alike of it. Candidates placed along the map's drifts get the same

@@ -94,6 +94,13 @@ struct LocalizerConfig {
   /// negatives localized. It costs a refused scan about 0.5 s, and loading the demo map
   /// (62 864 points) 0.3 s more.
   DriftSearchConfig drift_search;
+  /// When nothing found fits (`no_overlap`), the scan's descriptors are matched again with
+  /// this many times `matching.checks` (1: never) and searched as before, ahead of the drift
+  /// search. Which neighbours the approximate FPFH search returns depends on the package's
+  /// randomized kd-trees, which `adit-map pack` builds anew each time (FLANN seeds them from
+  /// std::random_device): of six packs of the demo map, one left zeb_revo_20m_04
+  /// `no_overlap` (45.7 m off); at 256 and 512 checks that package localizes it (0.02 m).
+  int rematch_checks_factor = 4;
   /// The drift search also runs when the best fit scores below this (0: only when nothing
   /// fits): a weak fit may be a look-alike place that the descriptors found instead of the
   /// scan's own. With 5% stray points on twin drifts the descriptors found only the twin
