@@ -272,6 +272,15 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
     return decide(vin, cfg.verdict);
   };
   Verdict verdict = judge();
+  // More hypotheses, refined like the first and judged with them.
+  auto consider = [&](const std::vector<registration::Hypothesis>& more, bool from_drift_search) {
+    detail::Refinement extra =
+        detail::refine(q, more, surface, cfg, {[](const char*) {}, out_of_time});
+    drop_tilted(extra.candidates);
+    for (auto& x : extra.candidates) x.from_drift_search = from_drift_search;
+    detail::merge(refined, std::move(extra.candidates), q, surface, cfg);
+    verdict = judge();
+  };
 
   // Nothing found fits: the approximate FPFH search may have missed the scan's place (which
   // neighbours a query meets depends on the package's randomized kd-trees). Match again,
@@ -282,11 +291,7 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
     harder.checks *= cfg.rematch_checks_factor;
     const auto again = search(match(harder));
     stage("rematch");
-    detail::Refinement second =
-        detail::refine(q, again, surface, cfg, {[](const char*) {}, out_of_time});
-    drop_tilted(second.candidates);
-    detail::merge(refined, std::move(second.candidates), q, surface, cfg);
-    verdict = judge();
+    consider(again, false);
     stage("rematch_refine");
   }
 
@@ -300,12 +305,7 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
     if (verdict.reason != Reason::no_overlap) rival_of = refined.front().icp.T_target_source;
     const auto along = impl_->drift_candidates(q, region, options.gravity_aligned, rival_of);
     stage("drift_search");
-    detail::Refinement second =
-        detail::refine(q, along, surface, cfg, {[](const char*) {}, out_of_time});
-    drop_tilted(second.candidates);
-    for (auto& x : second.candidates) x.from_drift_search = true;
-    detail::merge(refined, std::move(second.candidates), q, surface, cfg);
-    verdict = judge();
+    consider(along, true);
     stage("drift_refine");
   }
   // Before a fit is called unique: where else does the map look like the place it found?
@@ -321,11 +321,7 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
     }
     stage("look_alikes");
     if (!copies.empty()) {
-      detail::Refinement third =
-          detail::refine(q, copies, surface, cfg, {[](const char*) {}, out_of_time});
-      drop_tilted(third.candidates);
-      detail::merge(refined, std::move(third.candidates), q, surface, cfg);
-      verdict = judge();
+      consider(copies, false);
       stage("look_alike_refine");
     }
   }
