@@ -18,22 +18,17 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-struct Planes {
-  Points points;
-  Normals normals;
-};
-
 // Noisy samples of axis-aligned rectangles: each is a point on it, its unit normal and two
 // half-extents along the other axes.
 struct Rect {
   Eigen::Vector3f centre, normal, u, v;
 };
 
-Planes sample(const std::vector<Rect>& rects, int per_rect, float noise, std::uint64_t seed) {
+test::Scan sample(const std::vector<Rect>& rects, int per_rect, float noise, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<float> unit(-1.f, 1.f);
   std::normal_distribution<float> g(0.f, noise);
-  Planes out;
+  test::Scan out;
   for (const auto& r : rects)
     for (int i = 0; i < per_rect; ++i) {
       out.points.push_back(r.centre + unit(rng) * r.u + unit(rng) * r.v + g(rng) * r.normal);
@@ -57,14 +52,6 @@ std::vector<Rect> closed_box() {
   return r;
 }
 
-Points transformed(const Points& p, const Eigen::Isometry3d& T) {
-  Points out;
-  const Eigen::Matrix3f R = T.linear().cast<float>();
-  const Eigen::Vector3f t = T.translation().cast<float>();
-  for (const auto& x : p) out.push_back(R * x + t);
-  return out;
-}
-
 double tilt_deg(const Eigen::Isometry3d& T) {
   return std::acos(std::clamp(T.linear()(2, 2), -1.0, 1.0)) / kDeg;
 }
@@ -72,7 +59,7 @@ double tilt_deg(const Eigen::Isometry3d& T) {
 // The source's true pose is level (a yaw and a shift); it is sampled independently of the
 // target and starts rolled by 2 deg.
 struct Case {
-  Planes target;
+  test::Scan target;
   Points source;
   Eigen::Isometry3d T_true = Eigen::Isometry3d::Identity(), start = Eigen::Isometry3d::Identity();
 };
@@ -82,7 +69,7 @@ Case make_case(const std::vector<Rect>& rects) {
   c.target = sample(rects, 3000, 0.01f, 1);
   c.T_true.linear() = Eigen::AngleAxisd(25 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   c.T_true.translation() = Eigen::Vector3d(0.4, -0.3, 0.1);
-  c.source = transformed(sample(rects, 3000, 0.01f, 2).points, c.T_true.inverse());
+  c.source = test::transform(sample(rects, 3000, 0.01f, 2), c.T_true.inverse()).points;
   c.start = Eigen::AngleAxisd(2 * kDeg, Eigen::Vector3d::UnitX()) * c.T_true;
   c.start.translation() += Eigen::Vector3d(0.05, 0, 0);
   return c;
@@ -120,7 +107,8 @@ TEST(IcpTiltPrior, DoesNotPullAFitTheGeometryFixes) {
   Case tilted = c;
   const Eigen::Isometry3d roll(Eigen::AngleAxisd(1 * kDeg, Eigen::Vector3d::UnitX()));
   tilted.T_true = roll * c.T_true;
-  tilted.source = transformed(sample(closed_box(), 3000, 0.01f, 2).points, tilted.T_true.inverse());
+  tilted.source =
+      test::transform(sample(closed_box(), 3000, 0.01f, 2), tilted.T_true.inverse()).points;
   const IcpResult r = align_icp(tilted.source, target, c.target.normals, c.T_true, held);
   const auto [dt, dr] = test::pose_error(r.T_target_source, tilted.T_true);
   std::printf("a 1 deg tilt under a 0.2 deg prior: error %.4f m %.4f deg\n", dt, dr);
