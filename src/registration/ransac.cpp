@@ -40,7 +40,8 @@ struct BlockOut {
 
 struct Problem {
   Eigen::Matrix3Xf src, dst;  // correspondence endpoints, column per correspondence
-  // The same endpoints one coordinate per array, for the inlier count (vectorised).
+  // The same endpoints one coordinate per array, for the inlier count (vectorised); the
+  // columns stay for the samples, which read a few random endpoints each.
   std::array<std::vector<float>, 3> src_xyz, dst_xyz;
   int n = 0;
 };
