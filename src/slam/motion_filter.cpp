@@ -64,4 +64,23 @@ void MotionFilter::update(const Eigen::Vector3d& position, const Eigen::Matrix3d
   P_ = 0.5 * (P_ + P_.transpose()).eval();
 }
 
+void MotionFilter::hold_velocity(const std::vector<Eigen::Vector3d>& held,
+                                 const Eigen::Vector3d& v_ref, double sigma) {
+  std::vector<Eigen::Vector3d> basis;
+  for (Eigen::Vector3d u : held) {
+    for (const auto& b : basis) u -= u.dot(b) * b;
+    if (u.norm() < 1e-6) continue;
+    basis.push_back(u.normalized());
+    const Eigen::Vector3d& n = basis.back();
+    Eigen::Matrix<double, 1, 9> H = Eigen::Matrix<double, 1, 9>::Zero();
+    H.segment<3>(3) = n.transpose();
+    const double S = (H * P_ * H.transpose())(0, 0) + sigma * sigma;
+    const Vector9d K = P_ * H.transpose() / S;
+    x_ += K * (n.dot(v_ref) - n.dot(x_.segment<3>(3)));
+    const Matrix9d I_KH = Matrix9d::Identity() - K * H;
+    P_ = I_KH * P_ * I_KH.transpose() + (sigma * sigma) * K * K.transpose();
+    P_ = 0.5 * (P_ + P_.transpose()).eval();
+  }
+}
+
 }  // namespace adit::slam

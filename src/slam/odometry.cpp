@@ -52,6 +52,10 @@ void validate(const OdometryConfig& c) {
     throw std::invalid_argument("Odometry: angular_rate_gain must be in (0, 1]");
   if (!(c.gyro_bias_gain >= 0 && c.gyro_bias_gain < 1))
     throw std::invalid_argument("Odometry: gyro_bias_gain must be in [0, 1)");
+  if (!(c.held_velocity_sigma >= 0 && c.manoeuvre_speed_change > 0 && c.manoeuvre_window > 0))
+    throw std::invalid_argument(
+        "Odometry: need held_velocity_sigma >= 0, manoeuvre_speed_change > 0, manoeuvre_window > "
+        "0");
 }
 
 }  // namespace
@@ -182,8 +186,9 @@ const OdometryFrame& Odometry::process(const PointCloud& frame, double t) {
       const Eigen::Matrix3d cov = config_.measurement_inflation *
                                   translation_covariance(reg.information_at_prediction, sigma,
                                                          reg.held, config_.weak_variance);
-      filter_->update(T_reg.translation(), cov,
-                      weak_translations(reg.information_at_prediction, reg.held));
+      const auto held = weak_translations(reg.information_at_prediction, reg.held);
+      filter_->update(T_reg.translation(), cov, held);
+      hold_steady_velocity(t, held);
       T.linear() = T_reg.linear();
       T.translation() = filter_->position();
     }
@@ -210,6 +215,18 @@ const OdometryFrame& Odometry::process(const PointCloud& frame, double t) {
   map_.add(map_pts, points_pose_.translation());
   frames_.push_back(out);
   return frames_.back();
+}
+
+void Odometry::hold_steady_velocity(double t, const std::vector<Eigen::Vector3d>& held) {
+  const Eigen::Vector3d v = filter_->velocity();
+  recent_velocity_.emplace_back(t, v);
+  while (recent_velocity_.front().first < t - config_.manoeuvre_window)
+    recent_velocity_.pop_front();
+  const bool manoeuvre =
+      (v - recent_velocity_.front().second).norm() > config_.manoeuvre_speed_change;
+  if (held.empty() || manoeuvre) steady_velocity_ = v;
+  if (!held.empty() && has_imu() && config_.held_velocity_sigma > 0)
+    filter_->hold_velocity(held, steady_velocity_, config_.held_velocity_sigma);
 }
 
 double path_length(const std::vector<OdometryFrame>& frames) {

@@ -50,17 +50,17 @@ struct RunOptions {
   std::vector<sim::MovingObject> movers = {};  ///< people and vehicles seen by the frames
 };
 
-/// A VLP-16 run along `path` through the mine of `layout`: raw frames, a noisy IMU and the
-/// exact trajectory.
-inline std::unique_ptr<SimRun> simulate_run(const sim::MineLayout& layout,
-                                            const std::vector<Eigen::Vector3d>& path,
-                                            std::uint64_t seed, const RunOptions& o = {}) {
+/// A VLP-16 run along `legs` (stopping between them) through the mine of `layout`: raw
+/// frames, a noisy IMU and the exact trajectory.
+inline std::unique_ptr<SimRun> simulate_legs(const sim::MineLayout& layout,
+                                             const std::vector<std::vector<Eigen::Vector3d>>& legs,
+                                             std::uint64_t seed, const RunOptions& o = {}) {
   auto run = std::make_unique<SimRun>();
   sim::MeshConfig mc;
   mc.resolution_m = o.mesh_resolution_m;
   run->mine = sim::build_mine(layout, mc, seed);
   run->caster = std::make_unique<sim::RayCaster>(run->mine.mesh);
-  run->trajectory = sim::make_trajectory({path}, o.motion, 0.0, seed);
+  run->trajectory = sim::make_trajectory(legs, o.motion, 0.0, seed);
   for (const auto& s : run->trajectory.samples()) run->truth.poses.push_back({s.t, s.isometry()});
   const sim::SensorSpec& spec = sim::sensor("vlp16");
   run->times = sim::frame_times(spec, run->trajectory);
@@ -72,6 +72,13 @@ inline std::unique_ptr<SimRun> simulate_run(const sim::MineLayout& layout,
   for (const auto& m : sim::simulate_imu(run->trajectory, sim::ImuConfig{}, true, seed).samples)
     run->imu.push_back({m.t, m.gyro, m.accel});
   return run;
+}
+
+/// A VLP-16 run along `path`, as simulate_legs with one leg.
+inline std::unique_ptr<SimRun> simulate_run(const sim::MineLayout& layout,
+                                            const std::vector<Eigen::Vector3d>& path,
+                                            std::uint64_t seed, const RunOptions& o = {}) {
+  return simulate_legs(layout, {path}, seed, o);
 }
 
 /// The drift of `preset` that a one-drift run follows, without the others.

@@ -66,5 +66,67 @@ TEST(MotionFilter, HeldDirectionsAreOrthonormalisedAndDuplicatesIgnored) {
   EXPECT_GT(step.z(), 0.002);
 }
 
+// An IMU filter cruising along x at 5 m/s with full fixes for 10 s, then `seconds` of fixes
+// that hold x (a featureless drift) while the IMU's increments carry `imu_accel(t)` (m/s^2
+// along x, t from the stretch's start). With `hold_sigma` > 0 each held frame also holds the
+// velocity to the one before the stretch. Returns the filter; `truth_x` gets the true x.
+MotionFilter imu_stretch(double seconds, double hold_sigma, double (*true_accel)(double),
+                         double (*imu_accel)(double), double& truth_x, double& truth_v) {
+  MotionFilter f(MotionFilterConfig{}, true, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  f.set_velocity({5, 0, 0});
+  const double T = 0.1;
+  truth_x = 0, truth_v = 5;
+  for (int k = 1; k <= 100; ++k) {
+    truth_x += 5 * T;
+    f.predict(T, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+    f.update({truth_x, 0, 0}, 1e-4 * Eigen::Matrix3d::Identity());
+  }
+  const Eigen::Vector3d v_ref = f.velocity();
+  for (int k = 0; k < static_cast<int>(seconds / T); ++k) {
+    const double t = k * T, a = true_accel(t), m = imu_accel(t);
+    truth_x += truth_v * T + 0.5 * a * T * T;
+    truth_v += a * T;
+    f.predict(T, {0.5 * m * T * T, 0, 0}, {m * T, 0, 0});
+    f.update({truth_x, 0, 0}, weak_cov(Eigen::Vector3d::UnitX()), {Eigen::Vector3d::UnitX()});
+    if (hold_sigma > 0) f.hold_velocity({Eigen::Vector3d::UnitX()}, v_ref, hold_sigma);
+  }
+  return f;
+}
+
+double none(double) {
+  return 0.0;
+}
+// A 0.075 deg drift in pitch: 9.81 x 0.0013 = 0.013 m/s^2 of gravity read as deceleration
+// (the straight drift's seed 1 with IMU: its velocity fell 5.0 -> 4.56 m/s over 34 s).
+double leak(double) {
+  return -0.013;
+}
+double brake(double t) {  // 5 -> 3 m/s in 2 s, from the 5th second of the stretch
+  return t >= 5 && t < 7 ? -1.0 : 0.0;
+}
+
+TEST(MotionFilter, HoldingTheVelocityTakesASlowFalseAccelerationForALeak) {
+  double x = 0, v = 0;
+  const MotionFilter free = imu_stretch(34, 0, none, leak, x, v);
+  const double free_error = free.position().x() - x;
+  const MotionFilter held = imu_stretch(34, 1.0, none, leak, x, v);
+  const double held_error = held.position().x() - x;
+  EXPECT_LT(free_error, -5.0);  // 0.5 x 0.013 x 34^2 = 7.5 m behind
+  EXPECT_LT(std::abs(held_error), 1.0);
+  EXPECT_LT(std::abs(held.velocity().x() - 5.0), 0.05);
+  EXPECT_GT(held.correction().x(), 0.005);  // c has taken most of the leak (+0.013)
+}
+
+TEST(MotionFilter, HoldingTheVelocityLeavesTheImuAQuickChangeOfSpeed) {
+  // One second into braking at 1 m/s^2 the estimate follows the IMU. Held for longer to the
+  // old speed, it would drift back to it (after 3 s it keeps about two thirds of a 2 m/s
+  // drop): Odometry moves the steady velocity along during a manoeuvre (test_odometry's
+  // stop-and-go).
+  double x = 0, v = 0;
+  const MotionFilter held = imu_stretch(6, 1.0, brake, brake, x, v);
+  EXPECT_NEAR(v, 4.0, 1e-9);
+  EXPECT_LT(std::abs(held.velocity().x() - v), 0.15);
+}
+
 }  // namespace
 }  // namespace adit::slam

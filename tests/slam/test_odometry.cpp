@@ -38,6 +38,27 @@ Outcome run_odometry(const testing::SimRun& run, bool imu, const OdometryConfig&
   return o;
 }
 
+// Along-axis error over the longest degenerate stretch: the estimate's advance from its
+// first to its last frame against the truth's (the first pose is the identity in both, and
+// the drift runs along x).
+struct AlongAxis {
+  double advance = 0, error = 0;  ///< m
+};
+AlongAxis along_axis(const Outcome& o, const testing::SimRun& run) {
+  const auto stretches = degenerate_stretches(o.frames);
+  if (stretches.empty()) return {};
+  const auto& s = *std::max_element(stretches.begin(), stretches.end(),
+                                    [](const DegenerateStretch& a, const DegenerateStretch& b) {
+                                      return a.length_m < b.length_m;
+                                    });
+  const auto truth_x = [&](std::size_t k) { return run.trajectory.at(o.frames[k].t).position.x(); };
+  const auto est_x = [&](std::size_t k) { return o.frames[k].T_odom_sensor.translation().x(); };
+  AlongAxis a;
+  a.advance = truth_x(s.last_frame) - truth_x(s.first_frame);
+  a.error = est_x(s.last_frame) - est_x(s.first_frame) - a.advance;
+  return a;
+}
+
 const testing::SimRun& curved() {
   static const auto run = testing::simulate_run("curved_drift", 50, 80);
   return *run;
@@ -100,26 +121,32 @@ TEST(Odometry, FlagsStraightFeaturelessDriftAlongItsAxis) {
   const auto stretches = degenerate_stretches(o.frames);
   ASSERT_FALSE(stretches.empty());
   EXPECT_GT(stretches.back().length_m, 30.0);
-  // With the IMU the along-axis position holds over the stretch: the estimate's advance
-  // from its first to its last frame against the truth's (the first pose is the identity
-  // in both, and the drift runs along x).
-  const auto& s = *std::max_element(stretches.begin(), stretches.end(),
-                                    [](const DegenerateStretch& a, const DegenerateStretch& b) {
-                                      return a.length_m < b.length_m;
-                                    });
-  const auto truth_x = [&](std::size_t k) {
-    return straight().trajectory.at(o.frames[k].t).position.x();
-  };
-  const auto est_x = [&](std::size_t k) { return o.frames[k].T_odom_sensor.translation().x(); };
-  const double advance = truth_x(s.last_frame) - truth_x(s.first_frame);
-  const double error = est_x(s.last_frame) - est_x(s.first_frame) - advance;
-  std::printf("straight drift with IMU: along-axis error %.2f m over a %.1f m stretch\n", error,
-              advance);
+  const AlongAxis a = along_axis(o, straight());
+  std::printf("straight drift with IMU: along-axis error %.2f m over a %.1f m stretch\n", a.error,
+              a.advance);
   // Issue 9 asks for 2%. Measured: 0.04 m over this 45 m stretch; 1.47 m (3.3%) while the
   // filter's update could still slide along a slightly tilted weak direction.
-  EXPECT_GT(advance, 30.0);
-  EXPECT_LT(std::abs(error), 0.02 * advance);
+  EXPECT_GT(a.advance, 30.0);
+  EXPECT_LT(std::abs(a.error), 0.02 * a.advance);
   EXPECT_LT(o.final_error.tail<2>().norm(), 0.3);
+}
+
+TEST(Odometry, StopAndGoInAFeaturelessDriftKeepsTheAxisWithImu) {
+  // Two legs on the straight drift, 3-45 m and 45-75 m: the vehicle brakes from 5 m/s to a
+  // stop where nothing fixes the axis and drives off again. Only the IMU sees that; the hold
+  // of the steady velocity (held_velocity_sigma) must follow it as a manoeuvre, not undo it.
+  const sim::MineLayout layout = testing::first_drift("straight_featureless", 3);
+  std::vector<Eigen::Vector3d> first, second;
+  testing::append_range(first, layout.drifts[0].centerline, 3, 45);
+  second.push_back(first.back());
+  testing::append_range(second, layout.drifts[0].centerline, 45.5, 75);
+  const auto run = testing::simulate_legs(layout, {first, second}, 3);
+  const Outcome o = run_odometry(*run, true, short_range());
+  const AlongAxis a = along_axis(o, *run);
+  std::printf("stop-and-go with IMU: along-axis error %.2f m over a %.1f m stretch\n", a.error,
+              a.advance);
+  EXPECT_GT(a.advance, 30.0);
+  EXPECT_LT(std::abs(a.error), 0.02 * a.advance);
 }
 
 TEST(Odometry, StraightDriftWithoutImuDoesNotDiverge) {
@@ -180,6 +207,12 @@ TEST(Odometry, RejectsBadInput) {
   OdometryConfig bad;
   bad.max_range = 0.5;
   EXPECT_THROW(Odometry{bad}, std::invalid_argument);
+  OdometryConfig hold;
+  hold.held_velocity_sigma = -1.0;
+  EXPECT_THROW(Odometry{hold}, std::invalid_argument);
+  hold = {};
+  hold.manoeuvre_window = std::nan("");
+  EXPECT_THROW(Odometry{hold}, std::invalid_argument);
 }
 
 }  // namespace

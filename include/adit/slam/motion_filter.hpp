@@ -9,7 +9,7 @@
 // is precise across a weak direction a few tenths of a degree off the filter's own would
 // otherwise slide p along it). So in a degenerate stretch the filter carries on with its
 // own velocity (constant velocity, or the integrated IMU) instead of sliding with the scan
-// matcher.
+// matcher; with an IMU, hold_velocity() keeps the slow part of that integral honest.
 
 #include <Eigen/Core>
 #include <vector>
@@ -39,6 +39,14 @@ class MotionFilter {
   /// cannot slide the position along it.
   void update(const Eigen::Vector3d& position, const Eigen::Matrix3d& covariance,
               const std::vector<Eigen::Vector3d>& held = {});
+
+  /// A weak pseudo-measurement: the velocity along each of `held` (unit directions, as in
+  /// update()) is `v_ref`'s, to `sigma` (m/s). Along a direction no registration sees, the
+  /// IMU's double integral is all there is, and a drift in the attitude turns gravity into a
+  /// slow false acceleration; repeated every frame, this leaves the IMU the quick changes of
+  /// speed and, through c, takes the slow ones for that leak.
+  void hold_velocity(const std::vector<Eigen::Vector3d>& held, const Eigen::Vector3d& v_ref,
+                     double sigma);
 
   Eigen::Vector3d position() const { return x_.head<3>(); }
   Eigen::Vector3d velocity() const { return x_.segment<3>(3); }

@@ -10,6 +10,7 @@
 // their median lies within 1 s of the timestamp they are taken as absolute.
 
 #include <Eigen/Geometry>
+#include <deque>
 #include <optional>
 #include <vector>
 
@@ -39,6 +40,15 @@ struct OdometryConfig {
   double measurement_inflation = 25.0;  ///< x the registration's own variance (correlated errors)
   double weak_variance = 100.0;         ///< m^2, position variance along held directions
   double gyro_bias_gain = 0.05;         ///< per frame, toward the registration's rotation
+  /// With an IMU, a frame that holds a direction also holds the velocity along it to the
+  /// steady velocity, to this sigma (m/s; 0: off; MotionFilter::hold_velocity). The steady
+  /// velocity is the filter's at the last frame that held nothing, or during a manoeuvre
+  /// (its velocity changed by more than `manoeuvre_speed_change` within `manoeuvre_window`)
+  /// the current one. bench_slam, straight featureless drift, seeds 1-6 with IMU: the
+  /// along-axis error over the degenerate stretch was 0.05-3.6% of it without this.
+  double held_velocity_sigma = 1.0;
+  double manoeuvre_speed_change = 0.3;  ///< m/s
+  double manoeuvre_window = 2.0;        ///< s
   /// Without IMU: the angular rate used for prediction and deskewing is smoothed,
   /// w <- (1 - gain) w + gain w_last (gain 1 feeds each frame's rotation noise straight
   /// into the next deskew and oscillates).
@@ -80,6 +90,8 @@ class Odometry {
 
  private:
   double threshold() const;
+  /// After a frame's update: the steady velocity and, with an IMU, its hold along `held`.
+  void hold_steady_velocity(double t, const std::vector<Eigen::Vector3d>& held);
   /// Translation plus the chord a rotation sweeps at threshold_range, m.
   double motion_metric(const Eigen::Isometry3d& D) const;
 
@@ -92,6 +104,8 @@ class Odometry {
   std::optional<MotionFilter> filter_;
   Eigen::Vector3d angular_rate_ = Eigen::Vector3d::Zero();  ///< rad/s, body, last frame
   Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d steady_velocity_ = Eigen::Vector3d::Zero();       ///< see held_velocity_sigma
+  std::deque<std::pair<double, Eigen::Vector3d>> recent_velocity_;  ///< over manoeuvre_window
   double deviation_sq_sum_ = 0;
   int deviation_count_ = 0;
   double frame_period_ = 0.1;  ///< s, the latest gap between frames
