@@ -82,6 +82,7 @@ inline const std::map<std::string, Setter>& config_setters() {
       {"drift_search.settle_roll_deg", [](C& c, double v) { c.drift_search.settle_roll_deg = v; }},
       {"drift_search.refine_distance", [](C& c, double v) { c.drift_search.refine_distance = v; }},
       {"verdict.ambiguity_ratio", [](C& c, double v) { c.verdict.ambiguity_ratio = v; }},
+      {"verdict.rival_max_rmse_ratio", [](C& c, double v) { c.verdict.rival_max_rmse_ratio = v; }},
       {"verdict.ambiguity_ratio_drift",
        [](C& c, double v) { c.verdict.ambiguity_ratio_drift = v; }},
   };

@@ -1,6 +1,7 @@
 #include "adit/localize/verdict.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -36,7 +37,13 @@ Verdict decide(const VerdictInput& in, const VerdictConfig& config) {
     return v;
   }
   const double best = in.hypotheses[0].score;
-  const double second = in.hypotheses.size() > 1 ? in.hypotheses[1].score : 0.0;
+  double second = 0.0;
+  const double rival_rmse = config.rival_max_rmse_ratio * in.verification_distance;
+  for (std::size_t i = 1; i < in.hypotheses.size(); ++i) {
+    const Hypothesis& h = in.hypotheses[i];
+    if (config.rival_max_rmse_ratio > 0 && h.inlier_rmse_m > rival_rmse) continue;
+    second = std::max(second, h.score);
+  }
   v.ambiguity_ratio = best > 0 ? second / best : 0.0;
 
   const double inflation = std::max(1.0, in.points_per_cell);
@@ -96,8 +103,8 @@ Verdict decide(const VerdictInput& in, const VerdictConfig& config) {
   } else {
     v.localized = true;
     v.detail = format(
-        "localized: %.0f%% of the scan supported, next distinct pose scores %.2f "
-        "of the best",
+        "localized: %.0f%% of the scan supported, the next distinct pose that fits as tightly "
+        "scores %.2f of the best",
         100 * best, v.ambiguity_ratio);
   }
   return v;

@@ -81,6 +81,28 @@ TEST(Verdict, ResidualsSpreadOverTheBandAreNoOverlap) {
   EXPECT_TRUE(decide(in).localized);
 }
 
+TEST(Verdict, ALooseRivalDoesNotCompete) {
+  // An iPad strip of wall (held-out curved_drift s8): the truth at RMSE 0.031 m, another
+  // place 60 m away at 0.80 of its score and RMSE 0.053 m, in a 0.10 m band.
+  VerdictInput in = input({0.606, 0.484, 0.3}, well_constrained());
+  in.verification_distance = 0.10;
+  in.hypotheses[0].inlier_rmse_m = 0.031;
+  in.hypotheses[1].inlier_rmse_m = 0.053;
+  in.hypotheses[2].inlier_rmse_m = 0.034;
+  VerdictConfig counts_all;
+  counts_all.ambiguity_ratio = 0.75;
+  counts_all.rival_max_rmse_ratio = 0.0;
+  EXPECT_EQ(decide(in, counts_all).reason, Reason::ambiguous);
+  VerdictConfig tight = counts_all;
+  tight.rival_max_rmse_ratio = 0.42;
+  const auto v = decide(in, tight);
+  EXPECT_TRUE(v.localized) << v.detail;
+  EXPECT_NEAR(v.ambiguity_ratio, 0.3 / 0.606, 1e-12);  // the next tight fit is the rival
+  // A rival as tight as the best still competes: a twin drift.
+  in.hypotheses[1].inlier_rmse_m = 0.033;
+  EXPECT_EQ(decide(in, tight).reason, Reason::ambiguous);
+}
+
 TEST(Verdict, UnconstrainedAxisBeyondToleranceIsDegenerate) {
   Matrix6d H = well_constrained();
   H(0, 0) = 1e-3;  // x barely constrained: sigma_x = 0.03 * sqrt(10 / 1e-3) = 3 m

@@ -23,6 +23,19 @@ struct VerdictConfig {
   double max_rmse_ratio = 0.42;
   /// Second-best distinct score / best score at or above this: ambiguous.
   double ambiguity_ratio = 0.85;
+  /// A distinct pose competes with the best only when its own residuals pass the test the
+  /// best must pass (inlier RMSE / verification distance at most this, as max_rmse_ratio;
+  /// 0: every pose competes). A looser fit is a place that resembles the scan's, not one the
+  /// scan could be at: as the best it would be refused. In the held-out run at 2a55ef0 the
+  /// gravity-aligned iPad sections refused with the truth first lost to poses 0.7-60 m away
+  /// at RMSE 0.046-0.055 m (the truth's 0.028-0.036 m), while twin-drift copies fit as tightly
+  /// as the truth (0.032-0.035 m) and still compete. Calibration, seeds 1-3, Localizer seed 1:
+  /// five feature presets, 135 in-map sections and 30 negatives per search, iPad correct
+  /// 39 -> 44 of 45 gravity-aligned and 27 -> 29 6-DoF, VLP-16 and ZEB-REVO 90 of 90 either
+  /// way, localized outside 0.1 m / 0.5 deg unchanged (1 and 8); twin and straight drifts, 36
+  /// in-map sections and 12 negatives per variant (gravity-aligned, 6-DoF, gravity-aligned
+  /// with 5% stray points): nothing localized before or after.
+  double rival_max_rmse_ratio = 0.42;
   /// The same when the best fit has a weak direction (registration::Information): a fit
   /// that barely holds along the drift and has a competitor is a slide, not a match. Every
   /// localized answer with a weak direction in two benchmark runs was wrong (ratios 0.69 and
