@@ -2,8 +2,23 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <stdexcept>
 
 namespace adit::slam {
+namespace {
+
+// `dirs` orthonormalised in order; near-duplicates are dropped.
+std::vector<Eigen::Vector3d> orthonormal(const std::vector<Eigen::Vector3d>& dirs) {
+  std::vector<Eigen::Vector3d> basis;
+  for (Eigen::Vector3d u : dirs) {
+    for (const auto& b : basis) u -= u.dot(b) * b;
+    if (u.norm() < 1e-6) continue;
+    basis.push_back(u.normalized());
+  }
+  return basis;
+}
+
+}  // namespace
 
 MotionFilter::MotionFilter(const MotionFilterConfig& config, bool with_imu,
                            const Eigen::Vector3d& p0, const Eigen::Vector3d& c0)
@@ -47,15 +62,9 @@ void MotionFilter::update(const Eigen::Vector3d& position, const Eigen::Matrix3d
   const Eigen::Matrix3d S = H * P_ * H.transpose() + covariance;
   Eigen::Matrix<double, 9, 3> K = P_ * H.transpose() * S.inverse();
   if (!held.empty()) {
-    // Projector off the held directions (orthonormalised), applied to p, v and c alike.
+    // Projector off the held directions, applied to p, v and c alike.
     Eigen::Matrix3d Pi = Eigen::Matrix3d::Identity();
-    std::vector<Eigen::Vector3d> basis;
-    for (Eigen::Vector3d u : held) {
-      for (const auto& b : basis) u -= u.dot(b) * b;
-      if (u.norm() < 1e-6) continue;
-      basis.push_back(u.normalized());
-      Pi -= basis.back() * basis.back().transpose();
-    }
+    for (const auto& b : orthonormal(held)) Pi -= b * b.transpose();
     for (int b = 0; b < 3; ++b) K.middleRows<3>(3 * b) = Pi * K.middleRows<3>(3 * b);
   }
   x_ += K * (position - x_.head<3>());
@@ -66,12 +75,8 @@ void MotionFilter::update(const Eigen::Vector3d& position, const Eigen::Matrix3d
 
 void MotionFilter::hold_velocity(const std::vector<Eigen::Vector3d>& held,
                                  const Eigen::Vector3d& v_ref, double sigma) {
-  std::vector<Eigen::Vector3d> basis;
-  for (Eigen::Vector3d u : held) {
-    for (const auto& b : basis) u -= u.dot(b) * b;
-    if (u.norm() < 1e-6) continue;
-    basis.push_back(u.normalized());
-    const Eigen::Vector3d& n = basis.back();
+  if (!(sigma > 0)) throw std::invalid_argument("MotionFilter::hold_velocity: sigma must be > 0");
+  for (const Eigen::Vector3d& n : orthonormal(held)) {
     Eigen::Matrix<double, 1, 9> H = Eigen::Matrix<double, 1, 9>::Zero();
     H.segment<3>(3) = n.transpose();
     const double S = (H * P_ * H.transpose())(0, 0) + sigma * sigma;

@@ -128,5 +128,12 @@ TEST(MotionFilter, HoldingTheVelocityLeavesTheImuAQuickChangeOfSpeed) {
   EXPECT_LT(std::abs(held.velocity().x() - v), 0.15);
 }
 
+TEST(MotionFilter, HoldingTheVelocityNeedsAPositiveSigma) {
+  MotionFilter f(MotionFilterConfig{}, true, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  for (double sigma : {0.0, -1.0, std::nan("")})
+    EXPECT_THROW(f.hold_velocity({Eigen::Vector3d::UnitX()}, Eigen::Vector3d::Zero(), sigma),
+                 std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace adit::slam

@@ -44,7 +44,8 @@ class MotionFilter {
   /// update()) is `v_ref`'s, to `sigma` (m/s). Along a direction no registration sees, the
   /// IMU's double integral is all there is, and a drift in the attitude turns gravity into a
   /// slow false acceleration; repeated every frame, this leaves the IMU the quick changes of
-  /// speed and, through c, takes the slow ones for that leak.
+  /// speed and, through c, takes the slow ones for that leak. Throws std::invalid_argument
+  /// unless sigma > 0.
   void hold_velocity(const std::vector<Eigen::Vector3d>& held, const Eigen::Vector3d& v_ref,
                      double sigma);
 
