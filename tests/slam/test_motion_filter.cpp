@@ -67,9 +67,10 @@ TEST(MotionFilter, HeldDirectionsAreOrthonormalisedAndDuplicatesIgnored) {
 }
 
 // An IMU filter cruising along x at 5 m/s with full fixes for 10 s, then `seconds` of fixes
-// that hold x (a featureless drift) while the IMU's increments carry `imu_accel(t)` (m/s^2
-// along x, t from the stretch's start). With `hold_sigma` > 0 each held frame also holds the
-// velocity to the one before the stretch. Returns the filter; `truth_x` gets the true x.
+// that hold x (a featureless drift) while the carrier accelerates by `true_accel(t)` and the
+// IMU's increments carry `imu_accel(t)` (m/s^2 along x, t from the stretch's start). With
+// `hold_sigma` > 0 each held frame also holds the velocity to the one before the stretch.
+// Returns the filter; `truth_x` and `truth_v` get the true x and speed at the end.
 MotionFilter imu_stretch(double seconds, double hold_sigma, double (*true_accel)(double),
                          double (*imu_accel)(double), double& truth_x, double& truth_v) {
   MotionFilter f(MotionFilterConfig{}, true, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
