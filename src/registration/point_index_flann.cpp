@@ -1,6 +1,4 @@
 // The public adit::registration::PointIndex (include/adit/registration/point_index.hpp).
-// Not to be confused with the component-internal detail::PointIndex (src/registration/
-// point_index.hpp) used by the normal and FPFH stages.
 #include "adit/registration/point_index.hpp"
 
 #include <algorithm>
@@ -25,17 +23,73 @@ struct PointIndex::Impl {
 
 namespace {
 
-template <typename ResultSet>
-void collect(ResultSet& rs, std::vector<Neighbor>& out) {
-  const std::size_t n = rs.size();
-  std::vector<std::size_t> idx(n);
-  std::vector<float> d(n);
-  if (n > 0) rs.copy(idx.data(), d.data(), n, true);
-  out.resize(n);
-  for (std::size_t i = 0; i < n; ++i) out[i] = {static_cast<int>(idx[i]), d[i]};
-}
-
 const flann::SearchParams kExact(-1, 0.0f, true);
+
+// The one nearest point within a squared radius, without the heap and the allocation of
+// flann::KNNRadiusResultSet (ICP and verification ask this for every point, every step).
+// Keeps the first of equally near points, as that set does.
+class NearestWithin : public flann::ResultSet<float> {
+ public:
+  explicit NearestWithin(float squared_radius) : best_(squared_radius) {}
+  bool full() const override { return true; }
+  void addPoint(float dist, std::size_t index) override {
+    if (dist >= best_) return;
+    best_ = dist;
+    index_ = static_cast<int>(index);
+  }
+  float worstDist() const override { return best_; }
+  Neighbor result() const { return index_ < 0 ? Neighbor{} : Neighbor{index_, best_}; }
+
+ private:
+  float best_;
+  int index_ = -1;
+};
+
+// The nearest points within a squared radius, at most `capacity` of them (0: all), written
+// into the caller's vector (reused across queries: no allocation once it has grown). Keeps
+// and orders them as flann::KNNRadiusResultSet and RadiusResultSet do: by distance, then
+// index; a full set drops its farthest.
+class NearestKWithin : public flann::ResultSet<float> {
+ public:
+  NearestKWithin(float squared_radius, std::size_t capacity, std::vector<Neighbor>& out)
+      : worst_(squared_radius), capacity_(capacity), out_(out) {
+    out_.clear();
+  }
+  bool full() const override { return true; }
+  void addPoint(float dist, std::size_t index) override {
+    if (dist >= worst_) return;
+    const Neighbor n{static_cast<int>(index), dist};
+    if (capacity_ == 0) {
+      out_.push_back(n);
+      return;
+    }
+    if (out_.size() == capacity_) {
+      std::pop_heap(out_.begin(), out_.end(), before);
+      out_.pop_back();
+    }
+    out_.push_back(n);
+    if (out_.size() == capacity_) {
+      if (heap_)
+        std::push_heap(out_.begin(), out_.end(), before);
+      else
+        std::make_heap(out_.begin(), out_.end(), before);
+      heap_ = true;
+      worst_ = out_.front().squared_distance;
+    }
+  }
+  float worstDist() const override { return worst_; }
+  void finish() { std::sort(out_.begin(), out_.end(), before); }
+
+ private:
+  static bool before(const Neighbor& a, const Neighbor& b) {
+    return a.squared_distance < b.squared_distance ||
+           (a.squared_distance == b.squared_distance && a.index < b.index);
+  }
+  float worst_;
+  std::size_t capacity_;
+  std::vector<Neighbor>& out_;
+  bool heap_ = false;
+};
 
 }  // namespace
 
@@ -61,38 +115,27 @@ PointIndex& PointIndex::operator=(PointIndex&&) noexcept = default;
 Neighbor PointIndex::nearest(const Eigen::Vector3f& query, float max_distance) const {
   const float r2 =
       std::isfinite(max_distance) ? max_distance * max_distance : std::numeric_limits<float>::max();
-  flann::KNNRadiusResultSet<float> rs(r2, 1);
+  NearestWithin rs(r2);
   impl_->index.findNeighbors(rs, query.data(), kExact);
-  if (rs.size() == 0) return {};
-  std::size_t idx = 0;
-  float d = 0.f;
-  rs.copy(&idx, &d, 1, false);
-  return {static_cast<int>(idx), d};
+  return rs.result();
 }
 
 void PointIndex::knn(const Eigen::Vector3f& query, int k, std::vector<Neighbor>& out) const {
   out.clear();
   if (k <= 0) return;
   const std::size_t kk = std::min<std::size_t>(static_cast<std::size_t>(k), points_.size());
-  flann::KNNRadiusResultSet<float> rs(std::numeric_limits<float>::max(), kk);
+  NearestKWithin rs(std::numeric_limits<float>::max(), kk, out);
   impl_->index.findNeighbors(rs, query.data(), kExact);
-  collect(rs, out);
+  rs.finish();
 }
 
 void PointIndex::radius(const Eigen::Vector3f& query, float radius, std::vector<Neighbor>& out,
                         int max_neighbors) const {
   out.clear();
   if (!(radius > 0.f)) return;
-  const float r2 = radius * radius;
-  if (max_neighbors > 0) {
-    flann::KNNRadiusResultSet<float> rs(r2, static_cast<std::size_t>(max_neighbors));
-    impl_->index.findNeighbors(rs, query.data(), kExact);
-    collect(rs, out);
-    return;
-  }
-  flann::RadiusResultSet<float> rs(r2);
+  NearestKWithin rs(radius * radius, static_cast<std::size_t>(std::max(0, max_neighbors)), out);
   impl_->index.findNeighbors(rs, query.data(), kExact);
-  collect(rs, out);
+  rs.finish();
 }
 
 }  // namespace adit::registration

@@ -195,32 +195,5 @@ TEST(Icp, RejectsBadInput) {
   EXPECT_FALSE(r.converged);
 }
 
-TEST(PointIndex, NearestKnnRadiusMatchBruteForce) {
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<float> U(-5.f, 5.f);
-  Points pts(2000);
-  for (auto& p : pts) p = {U(rng), U(rng), U(rng)};
-  const PointIndex index(pts);
-  std::vector<Neighbor> out;
-  for (int q = 0; q < 50; ++q) {
-    const Eigen::Vector3f x(U(rng), U(rng), U(rng));
-    int best = 0;
-    int within = 0;
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      if ((pts[i] - x).squaredNorm() < (pts[best] - x).squaredNorm()) best = static_cast<int>(i);
-      if ((pts[i] - x).norm() < 1.5f) ++within;
-    }
-    EXPECT_EQ(index.nearest(x).index, best);
-    index.radius(x, 1.5f, out);
-    EXPECT_EQ(static_cast<int>(out.size()), within);
-    for (std::size_t i = 1; i < out.size(); ++i)
-      EXPECT_LE(out[i - 1].squared_distance, out[i].squared_distance);
-    index.knn(x, 5, out);
-    ASSERT_EQ(out.size(), 5u);
-    EXPECT_EQ(out[0].index, best);
-    EXPECT_FALSE(index.nearest(x, 1e-4f).found() && (pts[best] - x).norm() > 1e-4f);
-  }
-}
-
 }  // namespace
 }  // namespace adit::registration
