@@ -93,19 +93,27 @@ std::vector<int> non_isolated_indices(const Points& points, const IsolatedPointC
     return (static_cast<std::uint64_t>(x) << (2 * kKeyBits)) |
            (static_cast<std::uint64_t>(y) << kKeyBits) | static_cast<std::uint64_t>(z);
   };
-  std::vector<std::pair<std::uint64_t, int>> order(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const auto c = coord(points[i]);
-    order[i] = {pack(c[0], c[1], c[2]), static_cast<int>(i)};
-  }
-  std::sort(order.begin(), order.end());
-  Points sorted(points.size());
+  // Points grouped by cell (a counting sort: cells in hash order, points ascending within).
+  std::vector<std::uint64_t> keys(points.size());
   std::unordered_map<std::uint64_t, std::pair<std::size_t, std::size_t>> cells;
   cells.reserve(points.size() / 4 + 1);
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    sorted[k] = points[order[k].second];
-    auto [it, inserted] = cells.try_emplace(order[k].first, k, k + 1);
-    if (!inserted) it->second.second = k + 1;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto c = coord(points[i]);
+    keys[i] = pack(c[0], c[1], c[2]);
+    ++cells[keys[i]].second;
+  }
+  std::size_t offset = 0;
+  for (auto& [key, range] : cells) {
+    range.first = offset;
+    offset += range.second;
+    range.second = range.first;  // the fill cursor; the range's end once filled
+  }
+  Points sorted(points.size());
+  std::vector<int> order(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const std::size_t k = cells[keys[i]].second++;
+    sorted[k] = points[i];
+    order[k] = static_cast<int>(i);
   }
   // The point's own cell first: in a dense cloud it alone holds min_neighbors, and the
   // 26 lookups of the adjacent cells are skipped.
@@ -138,8 +146,7 @@ std::vector<int> non_isolated_indices(const Points& points, const IsolatedPointC
     const std::size_t begin = static_cast<std::size_t>(chunk) * kIsolatedChunk;
     const std::size_t end = std::min(sorted.size(), begin + kIsolatedChunk);
     for (std::size_t k = begin; k < end; ++k)
-      if (count_neighbors(k) >= config.min_neighbors)
-        keep[static_cast<std::size_t>(order[k].second)] = 1;
+      if (count_neighbors(k) >= config.min_neighbors) keep[static_cast<std::size_t>(order[k])] = 1;
   });
   for (std::size_t i = 0; i < keep.size(); ++i) {
     if (keep[i]) kept.push_back(static_cast<int>(i));
@@ -180,8 +187,10 @@ DownsampleResult downsample(const Points& points, const DownsampleConfig& config
   result.cell_size = grid.edge;
   result.grid_origin = grid.origin;
 
-  std::vector<Entry> entries;
-  entries.reserve(candidates.size());
+  // One pass keeps each cell's point nearest its centre (the lowest index among equals:
+  // candidates ascend); the cells are then emitted in key order.
+  std::unordered_map<std::uint64_t, Entry> cells;
+  cells.reserve(candidates.size() / 4 + 1);
   for (int i : candidates) {
     const Eigen::Vector3d rel = (points[i].cast<double>() - grid.origin) / grid.edge;
     std::uint64_t key = 0;
@@ -192,17 +201,19 @@ DownsampleResult downsample(const Points& points, const DownsampleConfig& config
       key = (key << kKeyBits) | static_cast<std::uint64_t>(c);
       centre[d] = static_cast<double>(c) + 0.5;
     }
-    entries.push_back({key, (rel - centre).squaredNorm(), i});
+    const Entry e{key, (rel - centre).squaredNorm(), i};
+    auto [it, inserted] = cells.try_emplace(key, e);
+    if (!inserted && e.distance < it->second.distance) it->second = e;
   }
-  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
-    if (a.key != b.key) return a.key < b.key;
-    if (a.distance != b.distance) return a.distance < b.distance;
-    return a.index < b.index;
-  });
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    if (i > 0 && entries[i].key == entries[i - 1].key) continue;
-    result.indices.push_back(entries[i].index);
-    result.points.push_back(points[entries[i].index]);
+  std::vector<Entry> kept;
+  kept.reserve(cells.size());
+  for (const auto& [key, e] : cells) kept.push_back(e);
+  std::sort(kept.begin(), kept.end(), [](const Entry& a, const Entry& b) { return a.key < b.key; });
+  result.indices.reserve(kept.size());
+  result.points.reserve(kept.size());
+  for (const auto& e : kept) {
+    result.indices.push_back(e.index);
+    result.points.push_back(points[e.index]);
   }
   return result;
 }
