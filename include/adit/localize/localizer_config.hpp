@@ -56,7 +56,12 @@ struct LocalizerConfig {
     // goes through coarse ICP, where look-alikes merge.
     c.min_iterations = 50'000;
     c.candidate_ratio = 0.25;
-    c.num_hypotheses = 32;
+    // 16, not 32: each costs a coarse ICP. On the calibration seeds (1-3: five feature presets
+    // and the twin and straight drifts, 189 in-map sections and 42 negatives per search) 16
+    // with icp_coarse_max_points 750 gave every section the verdict and correctness of 32 and
+    // 1500, in both searches, and halved coarse ICP (gravity-aligned 134 -> 59 ms, 6-DoF
+    // 90 -> 46 ms); gravity-aligned RANSAC hands on 2-3 times as many distinct poses.
+    c.num_hypotheses = 16;
     c.distinct_translation = 2.0;
     c.distinct_rotation_deg = 20.0;
     c.num_threads = 2;
@@ -131,8 +136,10 @@ struct LocalizerConfig {
   int icp_coarse_iterations = 15;  ///< coarse ICP runs on every hypothesis: kept short
   /// Coarse ICP iterates on at most this many coarse points, evenly spread (0: all); the
   /// coarse ranking still scores all of them. 1500 and 3000 gave the outcomes of all on the
-  /// 54 sections below (6-DoF and gravity-aligned); a 10 m VLP-16 section has ~12 000.
-  int icp_coarse_max_points = 1500;
+  /// 54 sections below (6-DoF and gravity-aligned); a 10 m VLP-16 section has ~12 000. 750:
+  /// see `ransac.num_hypotheses` (alone, with 32 hypotheses, it kept the 45 gravity-aligned
+  /// iPad calibration sections' outcomes too).
+  int icp_coarse_max_points = 750;
   /// Floor on RANSAC samples with gravity_aligned (2-point samples need far fewer than the
   /// 6-DoF floor in `ransac.min_iterations`).
   int gravity_min_iterations = 20'000;
