@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "adit/localize/grid_pose.hpp"
@@ -218,16 +219,17 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
   rc.seed = options.seed;
   if (options.gravity_aligned) rc.min_iterations = cfg.gravity_min_iterations;
   rc.num_hypotheses = std::max(rc.num_hypotheses, options.max_hypotheses);
-  auto search = [&](const registration::Correspondences& m) {
-    auto coarse = registration::ransac(q.coarse, map.point_index(), m, rc);
+  auto search = [&](const registration::Correspondences& m,
+                    const registration::RansacConfig& with) {
+    auto coarse = registration::ransac(q.coarse, map.point_index(), m, with);
     if (cfg.search_elsewhere && !coarse.hypotheses.empty()) {
       const auto more = search_elsewhere(q, map.point_index(), m,
-                                         coarse.hypotheses.front().T_target_source, rc, cfg);
+                                         coarse.hypotheses.front().T_target_source, with, cfg);
       coarse.hypotheses.insert(coarse.hypotheses.end(), more.begin(), more.end());
     }
     return std::move(coarse.hypotheses);
   };
-  const std::vector<registration::Hypothesis> hypotheses = search(matches);
+  const std::vector<registration::Hypothesis> hypotheses = search(matches, rc);
   stage("ransac");
   if (out_of_time()) return finish(Reason::timeout, "timed out after RANSAC");
 
@@ -283,13 +285,19 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
   };
 
   // Nothing found fits: the approximate FPFH search may have missed the scan's place (which
-  // neighbours a query meets depends on the package's randomized kd-trees). Match again,
-  // visiting more leaves, before the drift search.
+  // neighbours a query meets depends on the package's randomized kd-trees), or RANSAC its
+  // few true matches. Match again, visiting more leaves, and sample more, before the drift
+  // search.
   if (verdict.reason == Reason::no_overlap && cfg.rematch_checks_factor > 1 &&
       cfg.matching.checks > 0 && !out_of_time()) {
     registration::MatchConfig harder = cfg.matching;
     harder.checks *= cfg.rematch_checks_factor;
-    const auto again = search(match(harder));
+    registration::RansacConfig longer = rc;
+    longer.min_iterations = static_cast<int>(std::min<long long>(
+        std::numeric_limits<int>::max(),
+        static_cast<long long>(rc.min_iterations) * std::max(1, cfg.rematch_iterations_factor)));
+    longer.max_iterations = std::max(rc.max_iterations, longer.min_iterations);
+    const auto again = search(match(harder), longer);
     stage("rematch");
     consider(again, false);
     stage("rematch_refine");

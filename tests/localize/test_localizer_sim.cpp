@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +14,7 @@
 #include "adit/io/read.hpp"
 #include "adit/io/tum.hpp"
 #include "adit/localize/localizer.hpp"
+#include "adit/localize/localizer_config.hpp"
 #include "adit/map/package.hpp"
 #include "sim_sections.hpp"
 
@@ -97,4 +99,36 @@ TEST_F(LocalizerSim, SectionsLocalizeOrAreHonestlyRefused) {
   std::printf("in map: %d localized, %d refused; negatives: %d\n", localized, refused, negatives);
   EXPECT_GT(localized, 0) << "no section localized";
   EXPECT_GT(negatives, 0);
+}
+
+// The rematch that follows a `no_overlap` draws rematch_iterations_factor times the first
+// search's samples: a first search of one sample finds nothing (a 3-point sample of this
+// scan's matches is all true with probability ~1e-4), and the rematch's 50 000 find the pose.
+TEST_F(LocalizerSim, TheRematchSamplesMoreWhenTheFirstSearchFoundNothing) {
+  const auto sections = test::read_sections(fixture_dir() / "scenario");
+  const auto s = std::find_if(sections.begin(), sections.end(),
+                              [](const auto& x) { return x.in_map && x.sensor == "vlp16"; });
+  ASSERT_NE(s, sections.end());
+  const auto cloud = io::read_cloud(s->cloud).cloud;
+  const auto traj = io::read_tum(s->trajectory);
+  localize::LocalizerConfig c;
+  c.ransac.min_iterations = 1;
+  c.ransac.max_iterations = 1;
+  c.drift_search.enabled = false;  // it could find the drift without RANSAC
+  c.rematch_iterations_factor = 1;
+  const auto once = localize::Localizer(package_, c).localize(cloud, traj, {});
+  EXPECT_FALSE(once.localized);
+  EXPECT_EQ(once.reason, localize::Reason::no_overlap);
+  c.rematch_iterations_factor = 50'000;
+  const auto again = localize::Localizer(package_, c).localize(cloud, traj, {});
+  ASSERT_TRUE(again.localized) << again.detail;
+  const auto [dt, dr] = test::grid_error(again.T_map_scan, package_->origin(), s->T_grid_scan);
+  EXPECT_LT(dt, 0.1);
+  EXPECT_LT(dr, 0.5);
+  const auto stage = [](const localize::LocalizationResult& r, const std::string& name) {
+    return std::any_of(r.timing.begin(), r.timing.end(),
+                       [&](const auto& t) { return t.stage == name; });
+  };
+  EXPECT_TRUE(stage(once, "rematch"));
+  EXPECT_TRUE(stage(again, "rematch"));
 }

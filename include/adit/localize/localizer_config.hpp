@@ -56,11 +56,15 @@ struct LocalizerConfig {
     // goes through coarse ICP, where look-alikes merge.
     c.min_iterations = 50'000;
     c.candidate_ratio = 0.25;
-    // 16, not 32: each costs a coarse ICP. On the calibration seeds (1-3: five feature presets
-    // and the twin and straight drifts, 189 in-map sections and 42 negatives per search) 16
-    // with icp_coarse_max_points 750 gave every section the verdict and correctness of 32 and
-    // 1500, in both searches, and halved coarse ICP (gravity-aligned 134 -> 59 ms, 6-DoF
-    // 90 -> 46 ms); gravity-aligned RANSAC hands on 2-3 times as many distinct poses.
+    // 16, not 32: each costs a coarse ICP, and gravity-aligned RANSAC hands on 2-3 times as
+    // many distinct poses as 6-DoF. On the calibration seeds (1-3: five feature presets and
+    // the twin and straight drifts, 189 in-map sections and 42 negatives per search) 16
+    // (with icp_coarse_max_points 750) gave every section the verdict and correctness of 32
+    // (with 1500) in both searches; on the 45 gravity-aligned iPad sections alone, 16 cut
+    // coarse ICP 111 -> 79 ms. With 1500 points and the rematch's 20x samples (the defaults
+    // now) the gravity-aligned verdicts are again those of 32, and 6-DoF differs only in 5
+    // iPad sections the rematch gained. Seeds 4-5, quiet machine: coarse ICP gravity-aligned
+    // 124 -> 78 ms, 6-DoF 71 -> 63 ms.
     c.num_hypotheses = 16;
     c.distinct_translation = 2.0;
     c.distinct_rotation_deg = 20.0;
@@ -106,6 +110,17 @@ struct LocalizerConfig {
   /// std::random_device): of six packs of the demo map, one left zeb_revo_20m_04
   /// `no_overlap` (45.7 m off); at 256 and 512 checks that package localizes it (0.02 m).
   int rematch_checks_factor = 4;
+  /// ... and RANSAC draws this many times its sample floor (1: as many as the first search).
+  /// A 6-DoF iPad scan has few correspondences and few true ones among them (a 3-point
+  /// sample is all true with probability w^3): of the 45 iPad sections of the five feature
+  /// presets (seeds 1-3, 6-DoF), 8 were `no_overlap` with no hypothesis near the truth; with
+  /// 1 000 000 samples in the first search 3, with 5x in the rematch 5, with 20x 4 (and 4
+  /// more correct answers, none wrong). Gravity-aligned (44 of 45 correct) did not change,
+  /// nor did negatives (0 of 30 localized, both searches). Held out (seeds 4-8), 6-DoF iPad
+  /// gained 1 of 75. Only answers headed for `no_overlap` pay: on 20 negative VLP-16 and
+  /// ZEB-REVO scans (seeds 4-5, quiet machine) the rematch took 0.49-0.53 s at 1x and
+  /// 0.95-1.09 s at 20x, the whole answer 2.5 s and 2.8-2.9 s.
+  int rematch_iterations_factor = 20;
   /// The drift search also runs when the best fit scores below this (0: only when nothing
   /// fits): a weak fit may be a look-alike place that the descriptors found instead of the
   /// scan's own. With 5% stray points on twin drifts the descriptors found only the twin
@@ -136,10 +151,12 @@ struct LocalizerConfig {
   int icp_coarse_iterations = 15;  ///< coarse ICP runs on every hypothesis: kept short
   /// Coarse ICP iterates on at most this many coarse points, evenly spread (0: all); the
   /// coarse ranking still scores all of them. 1500 and 3000 gave the outcomes of all on the
-  /// 54 sections below (6-DoF and gravity-aligned); a 10 m VLP-16 section has ~12 000. 750:
-  /// see `ransac.num_hypotheses` (alone, with 32 hypotheses, it kept the 45 gravity-aligned
-  /// iPad calibration sections' outcomes too).
-  int icp_coarse_max_points = 750;
+  /// 54 sections below (6-DoF and gravity-aligned); a 10 m VLP-16 section has ~12 000. 750
+  /// kept every outcome on the calibration seeds 1-3 (189 in-map sections per search) and
+  /// halved coarse ICP again, but in the held-out run (seeds 4-8) it left one 6-DoF iPad
+  /// section (intersection s5, 20 m) localized 0.43 m off, where 1500 gives 0.008 m: coarse
+  /// ICP on fewer points stops in a slid basin that fine ICP's 0.3 m does not leave.
+  int icp_coarse_max_points = 1500;
   /// Floor on RANSAC samples with gravity_aligned (2-point samples need far fewer than the
   /// 6-DoF floor in `ransac.min_iterations`).
   int gravity_min_iterations = 20'000;
