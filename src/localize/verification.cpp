@@ -2,17 +2,21 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <tuple>
+#include <cstdint>
+#include <unordered_map>
 
 namespace adit::localize {
 namespace {
 
-using Cell = std::tuple<int, int, int>;
-
-Cell cell_of(const Eigen::Vector3f& p, double edge) {
-  return {static_cast<int>(std::floor(p.x() / edge)), static_cast<int>(std::floor(p.y() / edge)),
-          static_cast<int>(std::floor(p.z() / edge))};
+// A coverage cell's key: its integer coordinates, 21 bits each (cells within +-2^20 of the
+// scan's origin; a 2 m cell spans +-2000 km).
+std::uint64_t cell_of(const Eigen::Vector3f& p, double edge) {
+  const auto c = [edge](float v) {
+    const auto i = static_cast<std::int64_t>(std::floor(v / edge));
+    return static_cast<std::uint64_t>(std::clamp<std::int64_t>(i, -(1 << 20), (1 << 20) - 1) +
+                                      (1 << 20));
+  };
+  return (c(p.x()) << 42) | (c(p.y()) << 21) | c(p.z());
 }
 
 }  // namespace
@@ -29,7 +33,7 @@ Verification verify_hypothesis(const registration::Points& scan,
   const float cos_max = static_cast<float>(std::cos(config.normal_angle_deg * M_PI / 180.0));
   const bool have_scan_normals = scan_normals.size() == scan.size();
   // Coverage: cells of the scan (in its own frame) with at least one supported point.
-  std::map<Cell, bool> cells;
+  std::unordered_map<std::uint64_t, bool> cells;
   double sum_sq = 0;
   for (std::size_t i = 0; i < scan.size(); ++i) {
     auto& cell_supported = cells[cell_of(scan[i], config.coverage_cell)];

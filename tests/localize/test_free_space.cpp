@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "adit/localize/free_space.hpp"
 #include "adit/localize/verification.hpp"
 
@@ -107,4 +109,34 @@ TEST(Verification, TruePoseScoresHighWrongPosesLow) {
   off.translation().y() += 0.3;
   EXPECT_LT(verify_hypothesis(scan, scan_normals, origins, off, index, map_normals, grid).support,
             0.05);
+}
+
+TEST(Verification, CoverageCountsTheScansCellsThatHaveSupport) {
+  Normals map_normals;
+  const Points map = drift_walls(&map_normals);
+  const PointIndex index(map);
+  const OccupancyGrid grid(map, 0.5);
+  // A 6 m piece of both walls, and the same piece 10 m below it (negative cell coordinates),
+  // where the map has nothing: half the points and half the 2 m cells have support.
+  Points scan;
+  Normals scan_normals;
+  for (const float dz : {0.f, -10.f})
+    for (std::size_t i = 0; i < map.size(); ++i)
+      if (map[i].x() > 6 && map[i].x() < 12) {
+        scan.push_back(map[i] - Eigen::Vector3f(6, 0, -dz));
+        scan_normals.push_back(map_normals[i]);
+      }
+  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+  truth.translation() = Eigen::Vector3d(6, 0, 0);
+  const auto v = verify_hypothesis(scan, scan_normals, {}, truth, index, map_normals, grid);
+  EXPECT_NEAR(v.support, 0.5, 0.01);
+  EXPECT_NEAR(v.coverage, 0.5, 0.05);
+  EXPECT_DOUBLE_EQ(v.score, v.support * std::sqrt(v.coverage));  // no ray origins: no violation
+  // Moved 1 m off the walls, nothing has support: no covered cell, score 0.
+  Eigen::Isometry3d off = truth;
+  off.translation().y() += 1.0;
+  const auto none = verify_hypothesis(scan, scan_normals, {}, off, index, map_normals, grid);
+  EXPECT_EQ(none.supported, 0);
+  EXPECT_EQ(none.coverage, 0.0);
+  EXPECT_EQ(none.score, 0.0);
 }
