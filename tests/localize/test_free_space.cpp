@@ -25,6 +25,24 @@ Points drift_walls(Normals* normals = nullptr) {
   return p;
 }
 
+// The drift's walls as a map, and scans cut from its 6 m piece between x = 6 and 12, in the
+// scan's frame (x - 6), raised by `dz`.
+struct WallMap {
+  Normals map_normals;
+  Points map = drift_walls(&map_normals);
+  PointIndex index{map};
+  OccupancyGrid grid{map, 0.5};
+  Points scan;
+  Normals scan_normals;
+  void add_piece(float dz) {
+    for (std::size_t i = 0; i < map.size(); ++i)
+      if (map[i].x() > 6 && map[i].x() < 12) {
+        scan.push_back(map[i] + Eigen::Vector3f(-6, 0, dz));
+        scan_normals.push_back(map_normals[i]);
+      }
+  }
+};
+
 }  // namespace
 
 TEST(OccupancyGrid, MarksVoxelsOfMapPoints) {
@@ -69,18 +87,10 @@ TEST(FreeSpace, NoRayOriginsMeansNothingToTest) {
 }
 
 TEST(Verification, TruePoseScoresHighWrongPosesLow) {
-  Normals map_normals;
-  const Points map = drift_walls(&map_normals);
-  const PointIndex index(map);
-  const OccupancyGrid grid(map, 0.5);
   // Scan: a 6 m piece of both walls, offset copies of map points, seen from y = 2.
-  Points scan;
-  Normals scan_normals;
-  for (std::size_t i = 0; i < map.size(); ++i)
-    if (map[i].x() > 6 && map[i].x() < 12) {
-      scan.push_back(map[i] - Eigen::Vector3f(6, 0, 0));
-      scan_normals.push_back(map_normals[i]);
-    }
+  WallMap w;
+  w.add_piece(0.f);
+  const auto& [map_normals, map, index, grid, scan, scan_normals] = w;
   RayOrigins origins;
   origins.positions = {Eigen::Vector3f(3, 2, 2)};
   Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
@@ -112,20 +122,12 @@ TEST(Verification, TruePoseScoresHighWrongPosesLow) {
 }
 
 TEST(Verification, CoverageCountsTheScansCellsThatHaveSupport) {
-  Normals map_normals;
-  const Points map = drift_walls(&map_normals);
-  const PointIndex index(map);
-  const OccupancyGrid grid(map, 0.5);
   // A 6 m piece of both walls, and the same piece 10 m below it (negative cell coordinates),
   // where the map has nothing: half the points and half the 2 m cells have support.
-  Points scan;
-  Normals scan_normals;
-  for (const float dz : {0.f, -10.f})
-    for (std::size_t i = 0; i < map.size(); ++i)
-      if (map[i].x() > 6 && map[i].x() < 12) {
-        scan.push_back(map[i] - Eigen::Vector3f(6, 0, -dz));
-        scan_normals.push_back(map_normals[i]);
-      }
+  WallMap w;
+  w.add_piece(0.f);
+  w.add_piece(-10.f);
+  const auto& [map_normals, map, index, grid, scan, scan_normals] = w;
   Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
   truth.translation() = Eigen::Vector3d(6, 0, 0);
   const auto v = verify_hypothesis(scan, scan_normals, {}, truth, index, map_normals, grid);
