@@ -102,8 +102,9 @@ TEST_F(LocalizerSim, SectionsLocalizeOrAreHonestlyRefused) {
 }
 
 // The rematch that follows a `no_overlap` draws rematch_iterations_factor times the first
-// search's samples: a first search of one sample finds nothing (a 3-point sample of this
-// scan's matches is all true with probability ~1e-4), and the rematch's 50 000 find the pose.
+// search's samples: a first search of one sample finds nothing (on the three VLP-16
+// sections of the benchmark's intersection s5, 72 of 72 with 24 RANSAC seeds), and the
+// rematch's 50 000 find the pose.
 TEST_F(LocalizerSim, TheRematchSamplesMoreWhenTheFirstSearchFoundNothing) {
   const auto sections = test::read_sections(fixture_dir() / "scenario");
   const auto s = std::find_if(sections.begin(), sections.end(),
