@@ -6,20 +6,6 @@
 #include <unordered_map>
 
 namespace adit::localize {
-namespace {
-
-// A coverage cell's key: its integer coordinates, 21 bits each (cells within +-2^20 of the
-// scan's origin; a 2 m cell spans +-2000 km).
-std::uint64_t cell_of(const Eigen::Vector3f& p, double edge) {
-  const auto c = [edge](float v) {
-    const auto i = static_cast<std::int64_t>(std::floor(v / edge));
-    return static_cast<std::uint64_t>(std::clamp<std::int64_t>(i, -(1 << 20), (1 << 20) - 1) +
-                                      (1 << 20));
-  };
-  return (c(p.x()) << 42) | (c(p.y()) << 21) | c(p.z());
-}
-
-}  // namespace
 
 Verification verify_hypothesis(const registration::Points& scan,
                                const registration::Normals& scan_normals, const RayOrigins& origins,
@@ -32,11 +18,12 @@ Verification verify_hypothesis(const registration::Points& scan,
   const Eigen::Isometry3f T = T_map_scan.cast<float>();
   const float cos_max = static_cast<float>(std::cos(config.normal_angle_deg * M_PI / 180.0));
   const bool have_scan_normals = scan_normals.size() == scan.size();
-  // Coverage: cells of the scan (in its own frame) with at least one supported point.
+  // Coverage: cells of the scan (in its own frame, keyed as free_space.hpp keys voxels) with
+  // at least one supported point.
   std::unordered_map<std::uint64_t, bool> cells;
   double sum_sq = 0;
   for (std::size_t i = 0; i < scan.size(); ++i) {
-    auto& cell_supported = cells[cell_of(scan[i], config.coverage_cell)];
+    auto& cell_supported = cells[voxel_key(scan[i].cast<double>(), config.coverage_cell)];
     const Eigen::Vector3f q = T * scan[i];
     const auto nb = map.nearest(q, static_cast<float>(config.search_radius));
     if (!nb.found()) continue;
