@@ -43,6 +43,8 @@ bool by_score(const Refined& a, const Refined& b) {
 registration::IcpConfig fine_icp_config(const LocalizerConfig& cfg) {
   registration::IcpConfig ic = cfg.icp;
   ic.max_correspondence_distance = cfg.icp_fine_distance;
+  ic.kernel = cfg.icp_fine_kernel;
+  ic.kernel_scale = cfg.icp_fine_kernel_scale;
   return ic;
 }
 

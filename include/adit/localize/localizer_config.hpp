@@ -161,6 +161,21 @@ struct LocalizerConfig {
   /// 6-DoF floor in `ransac.min_iterations`).
   int gravity_min_iterations = 20'000;
   double icp_fine_distance = 0.3;
+  /// Fine ICP's robust kernel and its width (m). Simulated iPad scans are about half dust
+  /// (median 47% of the points), and the dust just above the floor lies within
+  /// `icp_fine_distance` of it: in plain least squares it pulled two held-out gravity-aligned
+  /// 20 m sections 0.12-0.14 m too low and tilted 6-DoF fits 0.5-0.8 deg. On the calibration
+  /// seeds (1-3: five feature presets and the twin and straight drifts, 189 in-map sections
+  /// and 42 negatives per search) correct answers were, without a kernel / Cauchy 0.05 / 0.1
+  /// / 0.2 m: gravity-aligned 134 / 133 / 135 / 134, 6-DoF 124 / 130 / 132 / 129; localized
+  /// outside 0.1 m / 0.5 deg 1 / 0 / 0 / 1 and 8 / 2 / 0 / 3; every change on the iPad; no
+  /// negative localized. Open3D's point-to-plane ICP started at the truth of nine iPad
+  /// sections (curved, irregular ceiling and regular drift, seed 2) settles 0.20-0.70 deg off
+  /// without a kernel and 0.13-0.46 deg with Cauchy 0.1. Dropping non-planar fine points
+  /// (surface variation > 0.1) instead removed the dust but also rails, pipes and edges, and
+  /// lost sections the kernel keeps.
+  registration::RobustKernel icp_fine_kernel = registration::RobustKernel::cauchy;
+  double icp_fine_kernel_scale = 0.1;
   /// Fine ICP iterates on at most this many fine points, evenly spread (0: all). The map is
   /// 0.5 m voxels, so more do not sharpen the pose: on 54 simulated sections (6 presets x 9
   /// in-map sections, seeds 1-2) 8000 and 4000 gave the outcomes of all (up to 45k points;
@@ -213,7 +228,8 @@ struct LocalizerConfig {
   /// the iPad sections of five feature presets (seeds 1-3, Localizer seeds 1-2: 90, levelled
   /// by the bench with a 0.1 deg error) correct answers were 65 (off), 77 (0.2), 73 (0.5),
   /// those localized outside 0.1 m / 0.5 deg 14, 3, 5, none wrong by more than 1 m. VLP-16
-  /// and ZEB-REVO sections (42) and negatives (14) did not change.
+  /// and ZEB-REVO sections (42) and negatives (14) did not change. Those figures predate
+  /// `icp_fine_kernel`: much of that 0.2-0.5 deg was dust, which the kernel now discounts.
   double gravity_tilt_sigma_deg = 0.2;
   VerificationConfig verification;
   VerdictConfig verdict;
