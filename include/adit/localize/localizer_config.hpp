@@ -161,7 +161,8 @@ struct LocalizerConfig {
   /// 6-DoF floor in `ransac.min_iterations`).
   int gravity_min_iterations = 20'000;
   double icp_fine_distance = 0.3;
-  /// Fine ICP's robust kernel and its width (m). Simulated iPad scans are about half dust
+  /// Fine ICP is polished with this robust kernel and width (m) from where least squares
+  /// settles (none: no polish). Simulated iPad scans are about half dust
   /// (median 47% of the points), and the dust just above the floor lies within
   /// `icp_fine_distance` of it: in plain least squares it pulled two held-out gravity-aligned
   /// 20 m sections 0.12-0.14 m too low and tilted 6-DoF fits 0.5-0.8 deg. On the calibration
@@ -173,7 +174,10 @@ struct LocalizerConfig {
   /// sections (curved, irregular ceiling and regular drift, seed 2) settles 0.20-0.70 deg off
   /// without a kernel and 0.13-0.46 deg with Cauchy 0.1. Dropping non-planar fine points
   /// (surface variation > 0.1) instead removed the dust but also rails, pipes and edges, and
-  /// lost sections the kernel keeps.
+  /// lost sections the kernel keeps. A kernel from the start narrows fine ICP's basin: in
+  /// the held-out run a VLP-16 and a ZEB-REVO section became `ambiguous` against a copy of
+  /// their own pose 0.6 m away that least squares pulls in and merges; hence the polish,
+  /// which gave the calibration outcomes of the kernel alone (135 and 132 correct).
   registration::RobustKernel icp_fine_kernel = registration::RobustKernel::cauchy;
   double icp_fine_kernel_scale = 0.1;
   /// Fine ICP iterates on at most this many fine points, evenly spread (0: all). The map is
