@@ -49,9 +49,8 @@ registration::IcpConfig fine_icp_config(const LocalizerConfig& cfg) {
 // Fine ICP in least squares, whose basin draws nearby starts to one pose, then polished from
 // there with the robust kernel, which discounts what the map does not explain (dust).
 registration::IcpResult fine_icp(const PreparedScan& q, const MapSurface& map,
-                                 const Eigen::Isometry3d& T0, const registration::IcpConfig& ic,
-                                 const LocalizerConfig& cfg) {
-  auto r = registration::align_icp(q.fine_icp, map.index, map.normals, T0, ic);
+                                 const Eigen::Isometry3d& T0, const LocalizerConfig& cfg) {
+  auto r = registration::align_icp(q.fine_icp, map.index, map.normals, T0, fine_icp_config(cfg));
   if (cfg.icp_fine_kernel == registration::RobustKernel::none) return r;
   registration::IcpConfig polish = fine_icp_config(cfg);
   polish.kernel = cfg.icp_fine_kernel;
@@ -145,7 +144,7 @@ Refinement refine(const PreparedScan& q, const std::vector<registration::Hypothe
     if (static_cast<int>(refined.size()) >= cfg.max_fine_hypotheses) break;
     if (c.h.score < cfg.fine_score_ratio * coarse_best) break;
     Refined x;
-    x.icp = fine_icp(q, map, c.icp.T_target_source, ic, cfg);
+    x.icp = fine_icp(q, map, c.icp.T_target_source, cfg);
     if (is_duplicate(refined, x.icp.T_target_source, cfg)) continue;
     refined.push_back(std::move(x));
     if (hooks.out_of_time()) break;
@@ -166,7 +165,7 @@ Refinement refine(const PreparedScan& q, const std::vector<registration::Hypothe
       Refined x;
       x.icp = registration::align_icp(q.fine_icp, map.index, map.normals, T0, probe);
       if (is_duplicate(refined, x.icp.T_target_source, cfg)) continue;  // pulled back: held
-      x.icp = fine_icp(q, map, x.icp.T_target_source, ic, cfg);
+      x.icp = fine_icp(q, map, x.icp.T_target_source, cfg);  // a competitor: refined as one
       if (is_duplicate(refined, x.icp.T_target_source, cfg)) continue;
       verify_fine(x, q, map, cfg);
       refined.push_back(std::move(x));
