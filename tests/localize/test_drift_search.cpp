@@ -51,13 +51,6 @@ std::vector<Eigen::Vector3d> l_drift_surface(std::mt19937& rng) {
   return pts;
 }
 
-PointCloud as_cloud(const std::vector<Eigen::Vector3d>& pts) {
-  PointCloud c;
-  c.origin = kGridOrigin;
-  for (const auto& p : pts) c.points.push_back(p.cast<float>());
-  return c;
-}
-
 }  // namespace
 
 TEST(DriftSearch, ADriftsAxisIsTheDirectionItsNormalsAvoid) {
@@ -85,7 +78,8 @@ TEST(DriftSearch, ADriftsAxisIsTheDirectionItsNormalsAvoid) {
 
 TEST(DriftSearch, PlacesLieOnTheDriftsCentreLineWithItsDirection) {
   std::mt19937 rng(4);
-  const test::SyntheticPackage packed(as_cloud(l_drift_surface(rng)), "drift-places");
+  const test::SyntheticPackage packed(test::as_cloud(l_drift_surface(rng), kGridOrigin),
+                                      "drift-places");
   const auto& package = *packed.package();
   const registration::Normals normals(package.normals().begin(), package.normals().end());
   const localize::DriftSearchConfig config;
@@ -179,7 +173,8 @@ std::pair<double, double> pose_error(const Eigen::Isometry3d& estimate,
 
 TEST(DriftSearch, FindsTheTruePoseOfAScanTheDescriptorSearchMissed) {
   std::mt19937 rng(5);
-  const test::SyntheticPackage packed(as_cloud(l_drift_surface(rng)), "drift-scan");
+  const test::SyntheticPackage packed(test::as_cloud(l_drift_surface(rng), kGridOrigin),
+                                      "drift-scan");
   const auto& package = packed.package();
   const Eigen::Isometry3d T_map_local = map_from_local(*package);
 
@@ -219,7 +214,8 @@ TEST(DriftSearch, FindsTheTruePoseOfAScanTheDescriptorSearchMissed) {
 // settled into the cross-section, the best of them is the truth.
 TEST(DriftSearch, SettlesAScanWhoseSensorWalkedOffTheDriftsCentre) {
   std::mt19937 rng(5);
-  const test::SyntheticPackage packed(as_cloud(l_drift_surface(rng)), "drift-settle");
+  const test::SyntheticPackage packed(test::as_cloud(l_drift_surface(rng), kGridOrigin),
+                                      "drift-settle");
   const auto& package = packed.package();
   const Eigen::Isometry3d T_map_local = map_from_local(*package);
 

@@ -20,26 +20,12 @@ namespace {
 
 const Eigen::Vector3d kGridOrigin(300000.0, 700000.0, 100.0);
 
-// A 4 m wide drift along x, 60 m long; 0.1 m spacing, 1 cm noise.
-std::vector<Eigen::Vector3d> drift_surface(std::mt19937& rng) {
-  std::normal_distribution<double> noise(0.0, 0.01);
-  std::vector<Eigen::Vector3d> pts;
-  for (double x = 0; x <= 60.0; x += 0.1)
-    test::drift_cross_section([&](double u, double z) {
-      pts.emplace_back(x + noise(rng), u + noise(rng), z + noise(rng));
-    });
-  return pts;
-}
-
 }  // namespace
 
 TEST(FineIcpKernel, DustAboveTheFloorDoesNotPullTheScanDown) {
   std::mt19937 rng(9);
-  const auto drift = drift_surface(rng);
-  PointCloud map_cloud;
-  map_cloud.origin = kGridOrigin;
-  for (const auto& p : drift) map_cloud.points.push_back(p.cast<float>());
-  const test::SyntheticPackage packed(map_cloud, "dust");
+  const auto drift = test::straight_drift(60.0, rng);
+  const test::SyntheticPackage packed(test::as_cloud(drift, kGridOrigin), "dust");
 
   // 20 m of the drift's middle, and as much dust again as there is floor: a layer 0.15 to
   // 0.3 m above it, across the drift.

@@ -19,26 +19,12 @@ namespace {
 
 const Eigen::Vector3d kGridOrigin(300000.0, 700000.0, 100.0);
 
-// A 4 m wide drift along x, 80 m long, arched roof, nothing else; 0.1 m spacing, 1 cm noise.
-std::vector<Eigen::Vector3d> featureless_drift(std::mt19937& rng) {
-  std::normal_distribution<double> noise(0.0, 0.01);
-  std::vector<Eigen::Vector3d> pts;
-  for (double x = 0; x <= 80.0; x += 0.1)
-    test::drift_cross_section([&](double u, double z) {
-      pts.emplace_back(x + noise(rng), u + noise(rng), z + noise(rng));
-    });
-  return pts;
-}
-
 }  // namespace
 
 TEST(SlideProbe, AWeakFitWithOneHypothesisGetsItsSlidCompetitor) {
   std::mt19937 rng(5);
-  const auto drift = featureless_drift(rng);
-  PointCloud map_cloud;
-  map_cloud.origin = kGridOrigin;
-  for (const auto& p : drift) map_cloud.points.push_back(p.cast<float>());
-  const test::SyntheticPackage packed(map_cloud, "slide");
+  const auto drift = test::straight_drift(80.0, rng);  // nothing along it but the rock
+  const test::SyntheticPackage packed(test::as_cloud(drift, kGridOrigin), "slide");
   const auto& package = packed.package();
 
   // 20 m of the drift's middle.
