@@ -169,15 +169,17 @@ struct LocalizerConfig {
   /// seeds (1-3: five feature presets and the twin and straight drifts, 189 in-map sections
   /// and 42 negatives per search) correct answers were, without a kernel / Cauchy 0.05 / 0.1
   /// / 0.2 m: gravity-aligned 134 / 133 / 135 / 134, 6-DoF 124 / 130 / 132 / 129; localized
-  /// outside 0.1 m / 0.5 deg 1 / 0 / 0 / 1 and 8 / 2 / 0 / 3; every change on the iPad; no
-  /// negative localized. Open3D's point-to-plane ICP started at the truth of nine iPad
-  /// sections (curved, irregular ceiling and regular drift, seed 2) settles 0.20-0.70 deg off
-  /// without a kernel and 0.13-0.46 deg with Cauchy 0.1. Dropping non-planar fine points
-  /// (surface variation > 0.1) instead removed the dust but also rails, pipes and edges, and
-  /// lost sections the kernel keeps. A kernel from the start narrows fine ICP's basin: in
-  /// the held-out run a VLP-16 and a ZEB-REVO section became `ambiguous` against a copy of
-  /// their own pose 0.6 m away that least squares pulls in and merges; hence the polish,
-  /// which gave the calibration outcomes of the kernel alone (135 and 132 correct).
+  /// outside 0.1 m / 0.5 deg 1 / 0 / 0 / 1 and 8 / 2 / 0 / 3; every change on the iPad but
+  /// one (0.05: a VLP-16 section became `ambiguous`); no negative localized. Open3D's
+  /// point-to-plane ICP started at the truth of nine iPad sections (curved, irregular ceiling and
+  /// regular drift, seed 2) settles 0.20-0.70 deg off without a kernel and 0.13-0.46 deg with
+  /// Cauchy 0.1. Dropping non-planar fine points (surface variation > 0.1) instead removed the dust
+  /// but also rails, pipes and edges, and lost sections the kernel keeps. A kernel from the start
+  /// narrows fine ICP's basin: in the held-out run a VLP-16 and a ZEB-REVO section became
+  /// `ambiguous` against a copy of their own pose 0.6 m away that least squares pulls in and
+  /// merges; hence the polish, which gave the calibration outcomes of the kernel alone (135 and 132
+  /// correct). Held out (seeds 4-8, 25 per cell) iPad 10 / 20 / 30 m rose from 22 / 23 / 24 to 22 /
+  /// 25 / 25 (gravity-aligned) and from 19 / 23 / 20 to 22 / 25 / 23 (6-DoF), none lost.
   registration::RobustKernel icp_fine_kernel = registration::RobustKernel::cauchy;
   double icp_fine_kernel_scale = 0.1;
   /// Fine ICP iterates on at most this many fine points, evenly spread (0: all). The map is
