@@ -45,8 +45,14 @@ inline const std::map<std::string, Setter>& config_setters() {
       {"elsewhere_share", set(&C::elsewhere_share)},
       {"matching.k", [](C& c, double v) { c.matching.k = static_cast<int>(v); }},
       {"matching.checks", [](C& c, double v) { c.matching.checks = static_cast<int>(v); }},
-      {"icp_fine_kernel",  // 0 none, 1 huber, 2 cauchy, 3 tukey
-       [](C& c, double v) { c.icp_fine_kernel = static_cast<registration::RobustKernel>(v); }},
+      {"icp_fine_kernel",
+       [](C& c, double v) {
+         if (v != 0 && v != 1 && v != 2 && v != 3)
+           throw std::invalid_argument(
+               "--set icp_fine_kernel: expected 0 (none), 1 (huber), "
+               "2 (cauchy) or 3 (tukey)");
+         c.icp_fine_kernel = static_cast<registration::RobustKernel>(v);
+       }},
       {"icp_fine_kernel_scale", set(&C::icp_fine_kernel_scale)},
       {"icp.max_iterations", [](C& c, double v) { c.icp.max_iterations = static_cast<int>(v); }},
       {"ransac.max_iterations",
