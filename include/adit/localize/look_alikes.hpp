@@ -33,10 +33,17 @@ struct LookAlikeConfig {
   int min_iterations = 1000;
   int max_validations = 200;
   /// Share of the place's surface within the RANSAC validation distance of the map where S
-  /// puts it; below this the other place is not a look-alike. The simulator's twins score
-  /// 1.00 and the next place 0.57; in the synthetic drift of test_look_alikes, whose niche,
-  /// stub and block make its places differ, slides along it score up to 0.87.
-  double min_fitness = 0.9;
+  /// puts it; below this the other place is not a look-alike. A copy that passes is only a
+  /// candidate: it is refined and judged by the verdict like any other. On the calibration
+  /// twins (seeds 1-3, both searches and with 5% stray points: 33 searches) the twin copy
+  /// scored 0.896-1.00, so 0.9 missed one (twin s3 VLP-16 20 m with stray points, then
+  /// `localized` beside an identical twin); from the wrong twin the copy can score less than
+  /// from the right one (0.896 and 0.898 in two held-out answers that 0.9 let through
+  /// `localized` on the twin 40 m away). Slides along a drift score up to 0.95 on the
+  /// feature presets and 0.87 in test_look_alikes' synthetic drift; they cost a refinement
+  /// and do not decide the verdict: 0.85 changed no verdict of 231 calibration sections per
+  /// search and made the one twin above `ambiguous`.
+  double min_fitness = 0.85;
   int max_look_alikes = 4;  ///< best distinct S returned
 };
 
