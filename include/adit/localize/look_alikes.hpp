@@ -42,7 +42,9 @@ struct LookAlikeConfig {
   /// `localized` on the twin 40 m away). Slides along a drift score up to 0.95 on the
   /// feature presets and 0.87 in test_look_alikes' synthetic drift; they cost a refinement
   /// and do not decide the verdict: 0.85 changed no verdict of 231 calibration sections per
-  /// search and made the one twin above `ambiguous`.
+  /// search and made the one twin above `ambiguous`. Held out (seeds 4-8) the two wrong
+  /// answers became `ambiguous` with the truth first, three right twin answers `ambiguous`,
+  /// and nothing changed on the five feature presets.
   double min_fitness = 0.85;
   int max_look_alikes = 4;  ///< best distinct S returned
 };
