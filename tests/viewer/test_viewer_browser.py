@@ -237,12 +237,20 @@ def main():
                                             float(m.group(2)) - truth[1]) < 60
         checks.check(near and "EPSG:32652" in m.group(4),
                      "cursor readout in the map's CRS near the scan: '%s'" % text)
-        # Fly mode: holding W moves the camera forward.
+        # Fly mode: holding W moves the camera forward. The camera moves once per drawn
+        # frame, and a software-rendered frame of the map can take longer than a short key
+        # press on a loaded machine, so W is held until it has moved (at most 10 s).
         driver.find_element(By.ID, "mode-fly").click()
         before = driver.execute_script("return window.aditScene.camera.position.toArray()")
-        ActionChains(driver).key_down("w").pause(0.6).key_up("w").perform()
-        after = driver.execute_script("return window.aditScene.camera.position.toArray()")
-        moved = math.dist(before, after)
+        ActionChains(driver).key_down("w").perform()
+        moved = 0.0
+        for _ in range(100):
+            time.sleep(0.1)
+            after = driver.execute_script("return window.aditScene.camera.position.toArray()")
+            moved = math.dist(before, after)
+            if moved > 1.0:
+                break
+        ActionChains(driver).key_up("w").perform()
         checks.check(moved > 1.0, "fly mode moves the camera (%.1f m)" % moved)
         driver.find_element(By.ID, "mode-orbit").click()
         driver.find_element(By.ID, "view-scan").click()
