@@ -221,7 +221,7 @@ TEST(DriftSearch, SettlesAScanWhoseSensorWalkedOffTheDriftsCentre) {
 
   const BendScan scan = bend_scan(false, {.left = 1.3, .height = 1.0, .range = 5.0});
   const Eigen::Isometry3d truth = T_map_local * scan.T_local_scan;
-  for (const int settled : {0, 500}) {
+  for (const int settled : {0, localize::DriftSearchConfig{}.settle_candidates}) {
     localize::LocalizerConfig config;
     config.max_matched_features = 1;
     config.search_elsewhere = false;

@@ -38,7 +38,15 @@ struct DriftSearchConfig {
   /// calibration sets `no_overlap` answers became `ambiguous` (look-alikes: 6-DoF 13 -> 6,
   /// with stray points 47 -> 32, gravity-aligned 4 -> 2; feature presets 8 -> 6, 4 -> 3),
   /// no answer became wrong and no right one changed. A refused scan pays ~0.1 s more.
-  int settle_candidates = 500;
+  /// 1500, not 500: a 6-DoF search tries 12 rolls per place, so 500 settled only a small
+  /// share of its candidates. On the 6-DoF sections that reach the drift search
+  /// (calibration seeds 1-3: 8 in-map, 42 negatives; new calibration seeds 9-11 of the five
+  /// feature presets: 3 iPad and 30 negatives) two `no_overlap` answers changed: one became
+  /// `ambiguous` (a twin), one correct (regular drift s10, iPad 10 m, 0.02 m); none was lost
+  /// and no negative localized. Gravity-aligned answers did not change (the 50 calibration
+  /// sections that reach it; 45 iPad sections and 30 negatives of the new seeds). A refused
+  /// 6-DoF scan's drift search took 321 -> 586 ms (mean of 30, machine loaded).
+  int settle_candidates = 1500;
   double settle_voxel = 0.5;        ///< m, cells whose planes score a settling candidate
   double settle_normal_deg = 30.0;  ///< ... counted only where they face as the point does
   double settle_step = 0.5;         ///< m, first shift along and across the drift (halved)
