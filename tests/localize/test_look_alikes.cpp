@@ -65,8 +65,9 @@ TEST(LookAlikes, ADriftHeldOnceFitsItsSlidesWorseThanATwinFitsItsCopy) {
   for (const auto& p : a) once.points.push_back(p.cast<float>());
   const test::SyntheticPackage packed(once, "look-alikes-once");
   const map::MapPackage& m = *packed.package();
-  const Eigen::Vector3d centre = test::kGridOrigin + Eigen::Vector3d(32.0, 0.0, 1.5) - m.origin();
-  const auto copy = search(*twins.package(), centre);
+  const Eigen::Vector3d place = test::kGridOrigin + Eigen::Vector3d(32.0, 0.0, 1.5);
+  const Eigen::Vector3d centre = place - m.origin();
+  const auto copy = search(*twins.package(), place - twins.package()->origin());
   ASSERT_FALSE(copy.empty());
   // Slides along the drift put its plain walls on plain walls; the niche, the stub and the
   // block keep them below the twin's fit. Those above the threshold are candidates that the
