@@ -40,7 +40,7 @@ struct LookAlikeConfig {
   /// `localized` beside an identical twin); from the wrong twin the copy can score less than
   /// from the right one (0.896 and 0.898 in two held-out answers that 0.9 let through
   /// `localized` on the twin 40 m away). Slides along a drift score up to 0.95 on the
-  /// feature presets and 0.87 in test_look_alikes' synthetic drift; they cost a refinement
+  /// feature presets and 0.87-0.88 in test_look_alikes' synthetic drift; they cost a refinement
   /// and do not decide the verdict: 0.85 changed no verdict of 231 calibration sections per
   /// search and made the one twin above `ambiguous`. Held out (seeds 4-8) the two wrong
   /// answers became `ambiguous` with the truth first, three right twin answers `ambiguous`,
