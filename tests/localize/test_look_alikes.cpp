@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "adit/localize/look_alikes.hpp"
+#include "synthetic_drift.hpp"
 #include "synthetic_package.hpp"
 #include "twin_drift.hpp"
 
@@ -60,10 +61,7 @@ TEST(LookAlikes, ADriftHeldOnceFitsItsSlidesWorseThanATwinFitsItsCopy) {
   std::mt19937 rng(5);
   const std::vector<Eigen::Vector3d> a = test::drift(60.0, 0.1, rng);
   const test::SyntheticPackage twins(test::twin_map(a), "look-alikes-pair");
-  PointCloud once;
-  once.origin = test::kGridOrigin;
-  for (const auto& p : a) once.points.push_back(p.cast<float>());
-  const test::SyntheticPackage packed(once, "look-alikes-once");
+  const test::SyntheticPackage packed(test::as_cloud(a, test::kGridOrigin), "look-alikes-once");
   const map::MapPackage& m = *packed.package();
   const Eigen::Vector3d place = test::kGridOrigin + Eigen::Vector3d(32.0, 0.0, 1.5);
   const Eigen::Vector3d centre = place - m.origin();
