@@ -50,9 +50,10 @@ registration::IcpConfig fine_icp_config(const LocalizerConfig& cfg) {
 // there with the robust kernel, which discounts what the map does not explain (dust).
 registration::IcpResult fine_icp(const PreparedScan& q, const MapSurface& map,
                                  const Eigen::Isometry3d& T0, const LocalizerConfig& cfg) {
-  auto r = registration::align_icp(q.fine_icp, map.index, map.normals, T0, fine_icp_config(cfg));
+  const registration::IcpConfig ic = fine_icp_config(cfg);
+  auto r = registration::align_icp(q.fine_icp, map.index, map.normals, T0, ic);
   if (cfg.icp_fine_kernel == registration::RobustKernel::none) return r;
-  registration::IcpConfig polish = fine_icp_config(cfg);
+  registration::IcpConfig polish = ic;
   polish.kernel = cfg.icp_fine_kernel;
   polish.kernel_scale = cfg.icp_fine_kernel_scale;
   return registration::align_icp(q.fine_icp, map.index, map.normals, r.T_target_source, polish);
