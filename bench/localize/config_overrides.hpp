@@ -28,6 +28,7 @@ inline const std::map<std::string, Setter>& config_setters() {
       {"icp_coarse_iterations", set(&C::icp_coarse_iterations)},
       {"icp_coarse_max_points", set(&C::icp_coarse_max_points)},
       {"icp_max_points", set(&C::icp_max_points)},
+      {"gravity_icp_max_points", set(&C::gravity_icp_max_points)},
       {"gravity_min_iterations", set(&C::gravity_min_iterations)},
       {"gravity_tilt_sigma_deg", set(&C::gravity_tilt_sigma_deg)},
       {"rematch_checks_factor", set(&C::rematch_checks_factor)},

@@ -161,10 +161,12 @@ const map::MapPackage& Localizer::map() const {
 LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory& trajectory,
                                        const LocalizeOptions& options) const {
   const auto start = Clock::now();
-  // A gravity-aligned scan's ICPs hold its tilt (a copy: calls share nothing).
+  // A gravity-aligned scan's ICPs hold its tilt, on fewer points (a copy: calls share nothing).
   LocalizerConfig call_config = impl_->config;
-  if (options.gravity_aligned)
+  if (options.gravity_aligned) {
     call_config.icp.tilt_sigma = call_config.gravity_tilt_sigma_deg * M_PI / 180.0;
+    call_config.icp_max_points = call_config.gravity_icp_max_points;
+  }
   const LocalizerConfig& cfg = call_config;
   const map::MapPackage& map = *impl_->map;
   LocalizationResult r;

@@ -12,7 +12,7 @@ namespace adit::localize::detail {
 
 struct PreparedScan {
   registration::Points coarse, fine;
-  registration::Points fine_icp;    ///< the fine cloud thinned to LocalizerConfig::icp_max_points
+  registration::Points fine_icp;    ///< the fine cloud thinned to the config's icp_max_points
   registration::Points coarse_icp;  ///< the coarse cloud thinned to icp_coarse_max_points
   registration::Normals coarse_normals, fine_normals;
   registration::FpfhResult features;  ///< of the coarse cloud

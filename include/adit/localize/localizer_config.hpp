@@ -45,8 +45,13 @@ struct LocalizerConfig {
     return c;
   }();
   /// At most this many query descriptors are matched (0: all), evenly spread over the scan;
-  /// RANSAC still validates against every coarse point. A 20 m VLP-16 section has ~9000.
-  int max_matched_features = 5000;
+  /// RANSAC still validates against every coarse point. A 20 m VLP-16 section has ~9000, an
+  /// iPad 10 m section ~1000. 2000 gave the verdicts of 5000 on the calibration seeds (1-3:
+  /// five feature presets and the twin and straight drifts, 189 in-map sections and 42
+  /// negatives per search; and gravity-aligned with 5% stray points on the 54 twin and
+  /// straight sections, where one went from `ambiguous` to `no_overlap`), as 2500 had
+  /// before; held out (seeds 4-8) too. Matching took 62 -> 33 ms (seeds 4-5, quiet machine).
+  int max_matched_features = 2000;
   registration::RansacConfig ransac = [] {
     registration::RansacConfig c;
     c.max_iterations = 200'000;
@@ -157,9 +162,12 @@ struct LocalizerConfig {
   /// section (intersection s5, 20 m) localized 0.43 m off, where 1500 gives 0.008 m: coarse
   /// ICP on fewer points stops in a slid basin that fine ICP's 0.3 m does not leave.
   int icp_coarse_max_points = 1500;
-  /// Floor on RANSAC samples with gravity_aligned (2-point samples need far fewer than the
-  /// 6-DoF floor in `ransac.min_iterations`).
-  int gravity_min_iterations = 20'000;
+  /// Floor on RANSAC samples with gravity_aligned. A sample is all true matches with
+  /// probability w^3 (6-DoF, 3 points) or w^2 (2 points), so N samples of 3 find one as surely
+  /// as N2 = N^(2/3) ln(1/(1-p))^(1/3) samples of 2: the 6-DoF floor of 50 000 is worth
+  /// 2 260 at p = 0.99 (w = 4.5%). On the calibration seeds (as `max_matched_features`) 2500
+  /// and 5000 gave every gravity-aligned verdict of 20 000.
+  int gravity_min_iterations = 2500;
   double icp_fine_distance = 0.3;
   /// Fine ICP is polished with this robust kernel and width (m) from where least squares
   /// settles (none: no polish). Simulated iPad scans are about half dust
@@ -188,6 +196,13 @@ struct LocalizerConfig {
   /// rotation errors moved by <= 0.07 deg). Verification and the reported information
   /// matrix use every fine point.
   int icp_max_points = 4000;
+  /// ... and with gravity_aligned at most this many: the IMU holds the tilt that an iPad's
+  /// strip of wall fixes worst. On the calibration seeds (see `max_matched_features`) 2000
+  /// gave the verdicts of 4000 in both searches, and held out (seeds 4-8) every
+  /// gravity-aligned one; but a held-out 6-DoF iPad 10 m section (railing_sump s7) was
+  /// `no_overlap` with 2000 or 3000 points and localized (0.06 m) with 4000, so 6-DoF keeps
+  /// 4000. Fine ICP took 163 -> 79 ms (gravity-aligned, seeds 4-5, quiet machine).
+  int gravity_icp_max_points = 2000;
   registration::IcpConfig icp = [] {
     registration::IcpConfig c;
     c.num_threads = 2;
