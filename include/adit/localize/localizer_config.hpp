@@ -166,7 +166,8 @@ struct LocalizerConfig {
   /// probability w^3 (6-DoF, 3 points) or w^2 (2 points), so N samples of 3 find one as surely
   /// as N2 = N^(2/3) ln(1/(1-p))^(1/3) samples of 2: the 6-DoF floor of 50 000 is worth
   /// 2 260 at p = 0.99 (w = 4.5%). On the calibration seeds (as `max_matched_features`) 2500
-  /// and 5000 gave every gravity-aligned verdict of 20 000.
+  /// and 5000 gave every gravity-aligned verdict of 20 000. RANSAC took 50 -> 17 ms and a
+  /// refused scan's rematch 1.07 -> 0.36 s (seeds 4-5, quiet machine).
   int gravity_min_iterations = 2500;
   double icp_fine_distance = 0.3;
   /// Fine ICP is polished with this robust kernel and width (m) from where least squares
@@ -201,7 +202,7 @@ struct LocalizerConfig {
   /// gave the verdicts of 4000 in both searches, and held out (seeds 4-8) every
   /// gravity-aligned one; but a held-out 6-DoF iPad 10 m section (railing_sump s7) was
   /// `no_overlap` with 2000 or 3000 points and localized (0.06 m) with 4000, so 6-DoF keeps
-  /// 4000. Fine ICP took 163 -> 79 ms (gravity-aligned, seeds 4-5, quiet machine).
+  /// 4000. Fine ICP took 161 -> 78 ms (gravity-aligned, seeds 4-5, quiet machine).
   int gravity_icp_max_points = 2000;
   registration::IcpConfig icp = [] {
     registration::IcpConfig c;
