@@ -6,11 +6,13 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -38,6 +40,8 @@ struct PackOptions {
   float fpfh_radius = 2.5f;
   double occupancy_resolution = 0.5;
   bool keep_isolated = false;
+  bool fixed_isolated_radius = false;
+  std::uint32_t index_seed = 1;
 };
 
 std::string read_text(const std::string& path) {
@@ -48,8 +52,17 @@ std::string read_text(const std::string& path) {
   return s.str();
 }
 
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
+// The package records a creation time only when SOURCE_DATE_EPOCH gives one (the
+// reproducible-builds convention): the same input and options give the same bytes.
+std::optional<std::string> creation_time() {
+  const char* epoch = std::getenv("SOURCE_DATE_EPOCH");
+  if (epoch == nullptr || *epoch == '\0') return std::nullopt;
+  char* end = nullptr;
+  const long long v = std::strtoll(epoch, &end, 10);
+  if (*end != '\0' || v < 0)
+    throw CLI::ValidationError(
+        "SOURCE_DATE_EPOCH", "must be whole seconds since 1970, not '" + std::string(epoch) + "'");
+  const std::time_t t = static_cast<std::time_t>(v);
   std::tm tm{};
   gmtime_r(&t, &tm);
   char buf[32];
@@ -94,6 +107,7 @@ int run_pack(const PackOptions& o) {
   c.normals.radius = o.normal_radius;
   c.fpfh.radius = o.fpfh_radius;
   c.occupancy_resolution = o.occupancy_resolution;
+  c.isolated_adapts = !o.fixed_isolated_radius;
 
   const auto t0 = std::chrono::steady_clock::now();
   std::cerr << "pack: reading " << o.cloud << '\n';
@@ -106,7 +120,8 @@ int run_pack(const PackOptions& o) {
   if (!o.trajectory.empty()) traj = io::read_tum(o.trajectory);
   std::vector<map::Zone> zones;
   if (!o.zones.empty()) zones = map::parse_zones(read_text(o.zones), o.zones);
-  nlohmann::json provenance{{"tool", "adit-map 0.1.0"}, {"created_utc", utc_now()}};
+  nlohmann::json provenance{{"tool", "adit-map 0.1.0"}};
+  if (const auto created = creation_time()) provenance["created_utc"] = *created;
   provenance["inputs"] = nlohmann::json::array({input_json(o.cloud)});
   provenance["inputs"][0]["points"] = cloud.cloud.size();
   provenance["inputs"][0]["format"] = cloud.encoding;
@@ -126,6 +141,7 @@ int run_pack(const PackOptions& o) {
   const Progress progress;
   map::BuildStats stats;
   map::MapContents contents = map::build_map(cloud.cloud, traj, crs.code(), c, progress, &stats);
+  if (contents.feature_index) contents.feature_index->seed = o.index_seed;
   contents.zones = std::move(zones);
   contents.provenance_json = provenance.dump();
   const double build_s =
@@ -140,12 +156,19 @@ int run_pack(const PackOptions& o) {
             << " isolated removed, " << stats.downsampled_points << " after " << stats.cell_size
             << " m cells, " << check.size() << " kept (" << stats.invalid_normals_dropped
             << " without a normal, " << stats.invalid_features << " without FPFH)\n"
+            << "  spacing     input " << stats.input_spacing_m << " m median, "
+            << stats.input_spacing_p90_m << " m p90; isolated radius " << stats.isolated_radius
+            << " m\n"
+            << "  surface     noise " << stats.surface.noise_m << " m (p90 |r| "
+            << stats.surface.noise_p90_m << " m) on " << c.surface_cell << " m cells, "
+            << stats.surface.noise_samples << " samples\n"
             << "  normals     oriented toward " << stats.orientation << '\n'
             << "  zones       " << check.zones().size() << '\n'
             << "  size        " << check.file_size() << " bytes\n"
-            << "  time        " << total_s << " s (build " << build_s << " s: downsample "
-            << stats.seconds_downsample << ", normals " << stats.seconds_normals << ", fpfh "
-            << stats.seconds_fpfh << ", occupancy " << stats.seconds_occupancy << ")\n";
+            << "  time        " << total_s << " s (build " << build_s << " s: measure "
+            << stats.seconds_measure << ", downsample " << stats.seconds_downsample << ", normals "
+            << stats.seconds_normals << ", fpfh " << stats.seconds_fpfh << ", occupancy "
+            << stats.seconds_occupancy << ")\n";
   return ok;
 }
 
@@ -181,6 +204,12 @@ void add_pack_command(CLI::App& app) {
                   "OctoMap leaf, m (default 0.5; 0 = none)")
       ->check(CLI::Range(0.0, 10.0));
   cmd->add_flag("--keep-isolated", o->keep_isolated, "do not remove isolated (dust) points");
+  cmd->add_flag("--fixed-isolated-radius", o->fixed_isolated_radius,
+                "isolated points: 4 neighbours within 0.5 m, whatever the input's spacing "
+                "(default: the radius grows with the measured spacing of a sparse map)");
+  cmd->add_option("--index-seed", o->index_seed,
+                  "seed of the FPFH index's randomized kd-trees (default 1; recorded in the "
+                  "package: the same input, options and seed give the same bytes)");
   cmd->add_option("-o,--output", o->output, "map package to write (.adm)")->required();
   cmd->callback([o] {
     const int rc = run_pack(*o);

@@ -14,7 +14,8 @@ std::vector<std::uint8_t> valid_features(const Eigen::Ref<const registration::Fe
 nlohmann::json index_config_json(const registration::FeatureIndexConfig& c) {
   return {{"search", c.search == registration::FeatureSearch::exact ? "exact" : "approximate"},
           {"trees", c.trees},
-          {"leaf_size", c.leaf_size}};
+          {"leaf_size", c.leaf_size},
+          {"seed", c.seed}};
 }
 
 std::optional<registration::FeatureIndexConfig> index_config_from_json(const nlohmann::json& j) {
@@ -32,6 +33,9 @@ std::optional<registration::FeatureIndexConfig> index_config_from_json(const nlo
     return std::nullopt;
   c.trees = trees->get<int>();
   c.leaf_size = leaf->get<int>();
+  // Packages before the seed was recorded built their trees unseeded: restored, not rebuilt.
+  if (const auto seed = j.find("seed"); seed != j.end() && seed->is_number_unsigned())
+    c.seed = seed->get<std::uint32_t>();
   return c;
 }
 

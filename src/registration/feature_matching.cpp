@@ -7,9 +7,8 @@
 #include <stdexcept>
 #include <string>
 
-#include <flann/flann.hpp>
-
 #include "adit/registration/parallel.hpp"
+#include "flann_deterministic.hpp"
 
 namespace adit::registration {
 namespace {
@@ -103,7 +102,10 @@ FeatureIndex::FeatureIndex(const Features& features, const std::vector<std::uint
   if (impl_->columns.empty()) return;
   impl_->index = make_index(impl_->matrix(), config);
   if (restored == nullptr) {
+    const detail::SeededTrees seeded(config.seed);
     impl_->index->buildIndex();
+    if (auto* trees = dynamic_cast<flann::KDTreeIndex<Distance>*>(impl_->index.get()))
+      detail::zero_leaf_values(*trees);
     return;
   }
   // Restore a serialised structure over the same descriptors.

@@ -249,3 +249,22 @@ TEST(FeatureIndexEdges, SmallAndBadInput) {
   EXPECT_EQ(empty.size(), 0u);
   EXPECT_TRUE(empty.match(f, {}).empty());
 }
+
+TEST_F(FeatureMatching, SeededIndicesSerializeToTheSameBytes) {
+  for (const auto search : {reg::FeatureSearch::approximate, reg::FeatureSearch::exact}) {
+    reg::FeatureIndexConfig config;
+    config.search = search;
+    const auto a = reg::FeatureIndex(map_->features, map_->valid, config).serialize();
+    const auto b = reg::FeatureIndex(map_->features, map_->valid, config).serialize();
+    EXPECT_TRUE(a == b) << "the same descriptors and seed built different bytes";
+    config.seed = 2;
+    const reg::FeatureIndex other(map_->features, map_->valid, config);
+    if (search == reg::FeatureSearch::approximate) {
+      EXPECT_FALSE(a == other.serialize()) << "another seed built the same trees";
+    }
+    // Zeroing the leaves' unused split values changes no answer.
+    const auto restored =
+        reg::FeatureIndex::restore(map_->features, map_->valid, config, other.serialize());
+    EXPECT_EQ(restored.knn(scan_->features, 3).indices, other.knn(scan_->features, 3).indices);
+  }
+}

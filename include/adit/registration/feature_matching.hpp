@@ -9,9 +9,8 @@
 // Exact mode: one kd-tree (KDTreeSingleIndex), exact nearest neighbours, deterministic.
 // Approximate mode: randomized kd-trees, `checks` leaves visited per query (NOTES.md:
 // 4 trees at 32 / 128 / 512 checks kept 67 / 90 / 96% of exact matches at 6.5e5 map
-// features). FLANN seeds the trees' random split choice from std::random_device, so two
-// approximate indices built from the same features may return slightly different
-// neighbours; one built index always answers the same query the same way.
+// features). The trees' random splits are seeded (`seed`): the same descriptors, config
+// and seed build the same index, and one built index always answers a query the same way.
 //
 // Persistence: serialize() returns the index structure (FLANN's own LZ4-compressed format
 // behind a header with the config, the row count and FNV-1a checksums of the indexed
@@ -35,8 +34,9 @@ enum class FeatureSearch : std::uint8_t {
 
 struct FeatureIndexConfig {
   FeatureSearch search = FeatureSearch::approximate;
-  int trees = 4;       ///< randomized kd-trees (approximate mode)
-  int leaf_size = 10;  ///< max points per leaf (exact mode)
+  int trees = 4;           ///< randomized kd-trees (approximate mode)
+  int leaf_size = 10;      ///< max points per leaf (exact mode)
+  std::uint32_t seed = 1;  ///< the randomized trees' splits (approximate mode)
 };
 
 struct MatchConfig {
