@@ -113,6 +113,19 @@ int run_inspect(const InspectOptions& o) {
     std::cout << " (" << h["feature_index"]["search"].get<std::string>() << ", "
               << h["feature_index"]["trees"] << " trees)";
   std::cout << '\n';
+  if (h.contains("build") && h["build"].contains("surface")) {
+    const auto& sf = h["build"]["surface"];
+    auto mm = [&](const char* k) { return fixed(1e3 * sf.value(k, 0.0), 1) + " mm"; };
+    std::cout << "  spacing     input " << mm("input_spacing_m") << " median, "
+              << mm("input_spacing_p90_m") << " p90; at " << fixed(sf.value("cell", 0.0), 2)
+              << " m cells " << mm("spacing_m") << "\n"
+              << "  noise       " << mm("noise_m") << " (robust sigma about local planes of "
+              << fixed(sf.value("radius_m", 0.0), 2) << " m; |r| p90 " << mm("noise_p90_m") << ", "
+              << sf.value("noise_samples", 0) << " samples)\n";
+  } else {
+    std::cout << "  noise       not recorded (packed before adit-map measured it): the "
+                 "Localizer measures it at load; re-pack to record it\n";
+  }
   std::cout << "  zones       " << m.zones().size();
   for (const auto& z : m.zones()) std::cout << "  '" << z.name << "'";
   std::cout << "\n  build       " << h["build"].dump() << '\n'

@@ -84,6 +84,32 @@ std::vector<std::byte> build_occupancy(const registration::Points& points,
   return bytes;
 }
 
+// Spacing of the input (its own points), the isolated-point radius it calls for, and the
+// surface measured as the Localizer measures scans.
+void measure_input(const registration::Points& points, const BuildConfig& c, BuildStats& s) {
+  registration::SurfaceStatsConfig spacing_only = c.surface;
+  spacing_only.min_radius = 0;  // the noise figure comes from the thinned cloud below
+  spacing_only.radius_spacings = 0;
+  const registration::SurfaceStats raw =
+      points.size() >= 2
+          ? registration::measure_surface(registration::PointIndex(points), spacing_only)
+          : registration::SurfaceStats{};
+  s.input_spacing_m = raw.spacing_m;
+  s.input_spacing_p90_m = raw.spacing_p90_m;
+  const auto& iso = c.downsample.isolated;
+  s.isolated_radius = iso.radius;
+  if (c.isolated_adapts && iso.enabled)
+    s.isolated_radius = std::max<double>(
+        iso.radius, raw.spacing_p90_m * std::sqrt(c.isolated_expected * iso.min_neighbors / M_PI));
+}
+
+registration::Points thinned(const registration::Points& points, double cell) {
+  registration::DownsampleConfig dc;
+  dc.voxel_size = static_cast<float>(cell);
+  dc.isolated.enabled = false;
+  return registration::downsample(points, dc).points;
+}
+
 }  // namespace
 
 MapContents build_map(const PointCloud& input, const Trajectory& trajectory, const std::string& crs,
@@ -102,9 +128,19 @@ MapContents build_map(const PointCloud& input, const Trajectory& trajectory, con
   PointCloud cloud = input;
   set_origin(cloud, out.origin);
 
-  report("downsampling", 0.0);
+  report("measuring", 0.0);
   auto t = Clock::now();
-  const registration::DownsampleResult ds = registration::downsample(cloud.points, c.downsample);
+  measure_input(cloud.points, c, stats);
+  const registration::Points fine = thinned(cloud.points, c.surface_cell);
+  if (fine.size() >= 2)
+    stats.surface = registration::measure_surface(registration::PointIndex(fine), c.surface);
+  registration::DownsampleConfig dc = c.downsample;
+  dc.isolated.radius = static_cast<float>(stats.isolated_radius);
+  stats.seconds_measure = since(t);
+
+  report("downsampling", 0.05);
+  t = Clock::now();
+  const registration::DownsampleResult ds = registration::downsample(cloud.points, dc);
   stats.seconds_downsample = since(t);
   stats.downsampled_points = ds.points.size();
   stats.isolated_removed = static_cast<std::size_t>(ds.num_isolated);
@@ -139,6 +175,8 @@ MapContents build_map(const PointCloud& input, const Trajectory& trajectory, con
   }
   stats.seconds_normals = since(t);
   if (out.points.empty()) throw std::invalid_argument("no point has a valid normal");
+  registration::measure_residual(fine, registration::PointIndex(out.points), out.normals,
+                                 c.surface_search_radius, stats.surface, c.surface);
 
   report("FPFH", 0.35);
   t = Clock::now();
@@ -169,7 +207,8 @@ std::string build_config_json(const BuildConfig& c, const BuildStats& s) {
         {"cell_size", s.cell_size},
         {"isolated_removal",
          {{"enabled", c.downsample.isolated.enabled},
-          {"radius", c.downsample.isolated.radius},
+          {"radius", s.isolated_radius},
+          {"configured_radius", c.downsample.isolated.radius},
           {"min_neighbors", c.downsample.isolated.min_neighbors}}}}},
       {"normals",
        {{"radius", c.normals.radius},
@@ -178,17 +217,25 @@ std::string build_config_json(const BuildConfig& c, const BuildStats& s) {
         {"orientation", s.orientation}}},
       {"fpfh", {{"radius", c.fpfh.radius}, {"max_neighbors", c.fpfh.max_neighbors}}},
       {"occupancy", {{"resolution", c.occupancy_resolution}, {"max_ray_length", c.max_ray_length}}},
+      {"surface",
+       {{"input_spacing_m", s.input_spacing_m},
+        {"input_spacing_p90_m", s.input_spacing_p90_m},
+        {"cell", c.surface_cell},
+        {"samples", s.surface.samples},
+        {"spacing_m", s.surface.spacing_m},
+        {"spacing_p90_m", s.surface.spacing_p90_m},
+        {"radius_m", s.surface.radius_m},
+        {"noise_samples", s.surface.noise_samples},
+        {"noise_m", s.surface.noise_m},
+        {"noise_p90_m", s.surface.noise_p90_m},
+        {"residual_samples", s.surface.residual_samples},
+        {"residual_m", s.surface.residual_m}}},
       {"stats",
        {{"input_points", s.input_points},
         {"downsampled_points", s.downsampled_points},
         {"isolated_removed", s.isolated_removed},
         {"invalid_normals_dropped", s.invalid_normals_dropped},
-        {"invalid_features", s.invalid_features},
-        {"seconds",
-         {{"downsample", s.seconds_downsample},
-          {"normals", s.seconds_normals},
-          {"fpfh", s.seconds_fpfh},
-          {"occupancy", s.seconds_occupancy}}}}}};
+        {"invalid_features", s.invalid_features}}}};  // no timings: packing is reproducible
   return j.dump();
 }
 

@@ -20,6 +20,7 @@
 #include "adit/registration/downsample.hpp"
 #include "adit/registration/fpfh.hpp"
 #include "adit/registration/normals.hpp"
+#include "adit/registration/surface_stats.hpp"
 #include "adit/trajectory.hpp"
 
 namespace adit::map {
@@ -31,6 +32,17 @@ struct BuildConfig {
   registration::InteriorConfig interior;      ///< orientation without a trajectory
   double occupancy_resolution = 0.5;          ///< m, OctoMap leaf size; 0 = no occupancy
   double max_ray_length = 40.0;               ///< m, longer rays only mark their end
+  /// The map's surface is measured on the input thinned to this cell (m), the Localizer's
+  /// fine cell, so that a scan measured at query time compares (surface_stats.hpp).
+  double surface_cell = 0.2;
+  double surface_search_radius = 0.75;  ///< m, verification's search radius
+  registration::SurfaceStatsConfig surface;
+  /// Isolated-point removal adapts to the input's spacing: its radius grows to hold on
+  /// average isolated_expected x min_neighbors points of a surface sampled at the measured
+  /// 90th-percentile spacing (a ball of radius r on a plane at spacing s: pi r^2 / s^2).
+  /// A sparse SLAM map keeps its surface, a dense one still loses its dust.
+  bool isolated_adapts = true;
+  double isolated_expected = 3.0;
 };
 
 struct BuildStats {
@@ -41,7 +53,11 @@ struct BuildStats {
   std::size_t invalid_features = 0;
   std::string orientation;  ///< "trajectory (time)", "trajectory (nearest pose)", "interior"
   double cell_size = 0.0;   ///< m
-  double seconds_downsample = 0, seconds_normals = 0, seconds_fpfh = 0, seconds_occupancy = 0;
+  double input_spacing_m = 0, input_spacing_p90_m = 0;  ///< nearest-neighbour distances
+  double isolated_radius = 0;                           ///< m, as used
+  registration::SurfaceStats surface;                   ///< on the input at surface_cell
+  double seconds_measure = 0, seconds_downsample = 0, seconds_normals = 0, seconds_fpfh = 0,
+         seconds_occupancy = 0;
 };
 
 /// Stage name and the fraction of the whole build done, for a progress display.
