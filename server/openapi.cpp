@@ -346,8 +346,22 @@ constexpr const char* kDocument = R"json({
           "pose_crs": {"$ref": "#/components/schemas/PoseCrs"},
           "quality": {
             "type": "object",
-            "required": ["inlier_rmse_m", "fitness", "inliers", "covariance", "degenerate_directions"],
+            "required": ["measured", "inlier_rmse_m", "fitness", "inliers", "covariance", "degenerate_directions"],
             "properties": {
+              "measured": {
+                "type": "object",
+                "description": "What was measured of scan and map, and the verification band derived from it: band_m = 3 x fit_sigma_m, at least 0.10 m and at most 0.4 of the map's cell (0.2 m for 0.5 m cells).",
+                "required": ["scan_spacing_m", "scan_noise_m", "map_noise_m", "scan_residual_m", "map_residual_m", "fit_sigma_m", "band_m"],
+                "properties": {
+                  "scan_spacing_m": {"type": "number", "description": "Median nearest-neighbour distance of the scan's fine cloud."},
+                  "scan_noise_m": {"type": "number", "description": "Robust sigma of the scan's points about local planes."},
+                  "map_noise_m": {"type": "number", "description": "The same of the map, recorded at pack time."},
+                  "scan_residual_m": {"type": "number", "description": "Robust sigma of the scan's fine points against the planes of its own 0.5 m cloud, as verification measures scan against map."},
+                  "map_residual_m": {"type": "number", "description": "The same of the map, recorded at pack time."},
+                  "fit_sigma_m": {"type": "number", "description": "sqrt((scan_residual^2 + map_residual^2) / 2): a true fit's residual scale."},
+                  "band_m": {"type": "number", "description": "Point-to-plane distance within which a scan point supports a pose."}
+                }
+              },
               "inlier_rmse_m": {"type": "number"},
               "fitness": {"type": "number"},
               "inliers": {"type": "integer"},
@@ -356,7 +370,7 @@ constexpr const char* kDocument = R"json({
             }
           },
           "hypotheses": {"type": "array", "items": {"$ref": "#/components/schemas/Hypothesis"}},
-          "ambiguity_ratio": {"type": "number", "description": "Score of the next distinct pose that fits as tightly as a match must (inlier RMSE within 0.42 of the verification distance) over the best's; 0 when there is none. At 0.85 or more the answer is ambiguous (0.5 when the best fit has a weak direction, 0.6 when only the drift search found it)."},
+          "ambiguity_ratio": {"type": "number", "description": "Score of the next distinct pose that fits as tightly as a match must (inlier RMSE within 0.42 of the verification band, quality.measured.band_m) over the best's; 0 when there is none. At 0.85 or more the answer is ambiguous (0.5 when the best fit has a weak direction, 0.6 when only the drift search found it)."},
           "trajectory_crs": {"type": "array", "items": {"$ref": "#/components/schemas/TimedPose"}, "description": "Present when a trajectory was sent."},
           "pose_latest_crs": {"allOf": [{"$ref": "#/components/schemas/TimedPose"}], "nullable": true, "description": "Present when a trajectory was sent."},
           "timing_ms": {"type": "object", "required": ["total"], "additionalProperties": {"type": "number"}}

@@ -137,20 +137,35 @@ void degrade(adit::PointCloud& scan, double sigma_m, const Options& o, std::uint
 // Sanity of the ground truth itself: the share of (up to 5000) scan points that the true
 // pose puts within 0.1 m of the map's surface (point-to-plane, nearest map point within
 // 0.75 m). High for in-map sections, low for negatives.
-double truth_support(const adit::PointCloud& scan, const Eigen::Isometry3d& T_grid_truth,
-                     const adit::map::MapPackage& pkg) {
-  if (scan.empty()) return 0;
+struct TruthFit {
+  double support = 0;  ///< share of sampled points within 0.1 m of the map's planes
+  double sigma_m = 0;  ///< robust sigma (1.4826 median |r|) of residuals under 0.5 m
+};
+
+// How the scan fits the map at its true pose (as verification measures it).
+TruthFit truth_fit(const adit::PointCloud& scan, const Eigen::Isometry3d& T_grid_truth,
+                   const adit::map::MapPackage& pkg) {
+  TruthFit f;
+  if (scan.empty()) return f;
   const std::size_t step = std::max<std::size_t>(1, scan.size() / 5000);
   std::size_t n = 0, ok = 0;
+  std::vector<double> r;
   for (std::size_t i = 0; i < scan.size(); i += step, ++n) {
     const Eigen::Vector3d g = T_grid_truth * scan.absolute(i);
     const Eigen::Vector3f q = (g - pkg.origin()).cast<float>();
     const auto nb = pkg.point_index().nearest(q, 0.75f);
     if (!nb.found()) continue;
     const auto k = static_cast<std::size_t>(nb.index);
-    if (std::abs(pkg.normals()[k].dot(q - pkg.points()[k])) < 0.1f) ++ok;
+    const double d = std::abs(pkg.normals()[k].dot(q - pkg.points()[k]));
+    if (d < 0.1) ++ok;
+    if (d < 0.5) r.push_back(d);
   }
-  return n ? static_cast<double>(ok) / static_cast<double>(n) : 0.0;
+  f.support = n ? static_cast<double>(ok) / static_cast<double>(n) : 0.0;
+  if (!r.empty()) {
+    std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
+    f.sigma_m = 1.4826 * r[r.size() / 2];
+  }
+  return f;
 }
 
 // A gravity-aligned claim means the scan's z is up. A sensor whose scan frame is pitched
@@ -207,8 +222,10 @@ json run_section(const adit::localize::Localizer& loc, const json& sec, const js
   if (manifest.contains("sensors") && sec.contains("sensor") &&
       manifest["sensors"].contains(sec["sensor"].get<std::string>()))
     sigma = manifest["sensors"][sec["sensor"].get<std::string>()].value("range_sigma_m", 0.0);
-  r["truth_support"] = truth_support(scan, T_grid_truth, loc.map());
   degrade(scan, sigma, o, sec_seed);
+  const TruthFit truth = truth_fit(scan, T_grid_truth, loc.map());  // of the scan as sent
+  r["truth_support"] = truth.support;
+  r["truth_sigma_m"] = truth.sigma_m;
   r["leveled_deg"] = 0.0;
   r["level_error_deg"] = 0.0;
   if (o.gravity_aligned) {
@@ -254,6 +271,14 @@ json run_section(const adit::localize::Localizer& loc, const json& sec, const js
     for (const auto& s : res.timing) stages[s.stage] = s.ms;
     r["stages_ms"] = stages;
     r["inlier_rmse_m"] = res.quality.inlier_rmse_m;
+    const auto& m = res.quality.measured;
+    r["measured"] = {{"scan_spacing_m", m.scan_spacing_m},
+                     {"scan_noise_m", m.scan_noise_m},
+                     {"map_noise_m", m.map_noise_m},
+                     {"fit_sigma_m", m.fit_sigma_m},
+                     {"scan_residual_m", m.scan_residual_m},
+                     {"map_residual_m", m.map_residual_m},
+                     {"band_m", m.band_m}};
     r["fitness"] = res.quality.fitness;
     r["inliers"] = res.quality.inliers;
     r["degenerate_directions"] = res.quality.degenerate_directions;

@@ -15,6 +15,36 @@
 
 namespace adit::localize {
 
+namespace {
+
+// The map's surface as the package records it; a package packed before it did is measured
+// now, on its own points (its voxels are coarser than the pack-time measurement's cells).
+registration::SurfaceStats map_surface(const map::MapPackage& map, const LocalizerConfig& c) {
+  const auto header = nlohmann::json::parse(map.header_json(), nullptr, false);
+  if (!header.is_discarded() && header.contains("build") && header["build"].contains("surface")) {
+    const auto& j = header["build"]["surface"];
+    registration::SurfaceStats s;
+    s.samples = j.value("samples", 0);
+    s.spacing_m = j.value("spacing_m", 0.0);
+    s.spacing_p90_m = j.value("spacing_p90_m", 0.0);
+    s.radius_m = j.value("radius_m", 0.0);
+    s.noise_samples = j.value("noise_samples", 0);
+    s.noise_m = j.value("noise_m", 0.0);
+    s.noise_p90_m = j.value("noise_p90_m", 0.0);
+    s.residual_samples = j.value("residual_samples", 0);
+    s.residual_m = j.value("residual_m", 0.0);
+    if (s.residual_samples > 0 && std::isfinite(s.residual_m)) return s;
+  }
+  registration::SurfaceStats s = registration::measure_surface(map.point_index(), c.scan_surface);
+  const registration::Points& points = map.point_index().points();
+  const registration::Normals normals(map.normals().begin(), map.normals().end());
+  registration::measure_residual(points, map.point_index(), normals, c.verification.search_radius,
+                                 s, c.scan_surface);
+  return s;
+}
+
+}  // namespace
+
 struct Localizer::Impl {
   std::shared_ptr<const map::MapPackage> map;
   LocalizerConfig config;
@@ -23,6 +53,7 @@ struct Localizer::Impl {
   std::vector<DriftAxis> drift_places;  // see drift_search.hpp
   SurfaceCells drift_surface;           // coarse cells that count a candidate's hits
   SurfaceCells drift_planes;            // finer, whose planes settle the best candidates
+  registration::SurfaceStats surface;   // the map's, as recorded at pack time
 
   // Candidates from the drift search at the places inside `region`, as coarse hypotheses.
   // With `rival_of`, only look-alikes of that fit.
@@ -54,7 +85,8 @@ struct Localizer::Impl {
       : map(std::move(m)),
         config(c),
         normals(map->normals().begin(), map->normals().end()),
-        occupancy(map->point_index().points(), c.verification.free_space.voxel) {
+        occupancy(map->point_index().points(), c.verification.free_space.voxel),
+        surface(map_surface(*map, c)) {
     if (!config.drift_search.enabled) return;
     drift_places = localize::drift_places(map->point_index(), normals, config.drift_search);
     const auto& points = map->point_index().points();
@@ -138,6 +170,28 @@ std::vector<registration::Hypothesis> search_elsewhere(const detail::PreparedSca
 
 using detail::Refined;
 
+// The call's verification band from the measured noise of scan and map; the fine ICP's
+// robust kernel widens with it (both were calibrated together at the configured distance).
+Measured adopt_band(const registration::SurfaceStats& scan, const registration::SurfaceStats& map,
+                    LocalizerConfig& c) {
+  Measured m;
+  m.scan_spacing_m = scan.spacing_m;
+  m.scan_noise_m = scan.noise_m;
+  m.map_noise_m = map.noise_m;
+  m.scan_residual_m = scan.residual_m;
+  m.map_residual_m = map.residual_m;
+  m.fit_sigma_m = registration::fit_sigma(scan, map);
+  const double base = c.verification.distance;
+  double band = base;
+  if (base > 0 && std::isfinite(m.fit_sigma_m) && m.fit_sigma_m > 0)
+    band = std::clamp(c.band_sigmas * m.fit_sigma_m, base,
+                      std::max(base, c.max_band_cells * c.coarse.voxel_size));
+  c.verification.distance = band;
+  if (base > 0) c.icp_fine_kernel_scale *= band / base;
+  m.band_m = band;
+  return m;
+}
+
 }  // namespace
 
 Localizer::Localizer(std::shared_ptr<const map::MapPackage> map)
@@ -167,6 +221,13 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
     call_config.icp.tilt_sigma = call_config.gravity_tilt_sigma_deg * M_PI / 180.0;
     call_config.icp_max_points = call_config.gravity_icp_max_points;
   }
+  if (scan.size() < static_cast<std::size_t>(call_config.min_points))
+    throw UnusableInput("the scan has " + std::to_string(scan.size()) +
+                        " usable points; at least " + std::to_string(call_config.min_points) +
+                        " are needed");
+  // 1. Query features, and the scan's surface measured as the map's was.
+  const detail::PreparedScan q = detail::prepare_scan(scan, trajectory, call_config);
+  const Measured measured = adopt_band(q.surface, impl_->surface, call_config);
   const LocalizerConfig& cfg = call_config;
   const map::MapPackage& map = *impl_->map;
   LocalizationResult r;
@@ -184,17 +245,13 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
     return r;
   };
 
-  if (scan.size() < static_cast<std::size_t>(cfg.min_points))
-    throw UnusableInput("the scan has " + std::to_string(scan.size()) +
-                        " usable points; at least " + std::to_string(cfg.min_points) +
-                        " are needed");
   const MapRegion region = make_region(map, options, scan, trajectory);
-
-  // 1. Query features.
-  const detail::PreparedScan q = detail::prepare_scan(scan, trajectory, cfg);
+  r.quality.measured = measured;
   stage("features");
   r.timing.back().ms = q.ms_fpfh;
-  r.timing.insert(r.timing.end() - 1, {{"downsample", q.ms_downsample}, {"normals", q.ms_normals}});
+  r.timing.insert(
+      r.timing.end() - 1,
+      {{"downsample", q.ms_downsample}, {"measure", q.ms_measure}, {"normals", q.ms_normals}});
   if (q.features.num_invalid == static_cast<int>(q.coarse.size()) || q.fine.size() < 20)
     throw UnusableInput("the scan has no surface structure to register (all " +
                         std::to_string(q.coarse.size()) + " voxels lack a normal)");

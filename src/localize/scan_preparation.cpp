@@ -46,6 +46,15 @@ double points_per_cell(const Points& points, double edge) {
   return cells.empty() ? 1.0 : static_cast<double>(points.size()) / cells.size();
 }
 
+// The scan's surface, measured as the map's was at pack time: spacing and noise of the fine
+// cloud, and its fine points against its own coarse cloud's planes, as verification does.
+void measure(PreparedScan& s, const LocalizerConfig& config) {
+  if (s.fine.size() < 2 || s.coarse.empty()) return;
+  s.surface = registration::measure_surface(registration::PointIndex(s.fine), config.scan_surface);
+  registration::measure_residual(s.fine, registration::PointIndex(s.coarse), s.coarse_normals,
+                                 config.verification.search_radius, s.surface, config.scan_surface);
+}
+
 }  // namespace
 
 PreparedScan prepare_scan(const PointCloud& scan, const Trajectory& trajectory,
@@ -73,6 +82,9 @@ PreparedScan prepare_scan(const PointCloud& scan, const Trajectory& trajectory,
   s.ms_downsample = lap();
   s.coarse_normals = oriented_normals(s.coarse, config.coarse_normals, s.origins, config.interior);
   s.fine_normals = oriented_normals(s.fine, config.fine_normals, s.origins, config.interior);
+  s.ms_normals = lap();
+  measure(s, config);
+  s.ms_measure = lap();
   drop_invalid(s.fine, s.fine_normals);
   s.fine_icp = registration::evenly_spaced(s.fine, config.icp_max_points);
   for (const auto& p : s.coarse) s.centroid += p.cast<double>();
@@ -80,7 +92,7 @@ PreparedScan prepare_scan(const PointCloud& scan, const Trajectory& trajectory,
   for (const auto& p : s.coarse)
     s.radius = std::max(s.radius, (p.cast<double>() - s.centroid).norm());
   s.coarse_icp = registration::evenly_spaced(s.coarse, config.icp_coarse_max_points);
-  s.ms_normals = lap();
+  s.ms_normals += lap();
   // The coarse cloud keeps every point (RANSAC validates against all of them); FPFH marks
   // points without a normal invalid, and matching skips them.
   s.features = registration::compute_fpfh(s.coarse, s.coarse_normals, config.fpfh);

@@ -6,6 +6,7 @@
 #include "adit/cloud.hpp"
 #include "adit/localize/free_space.hpp"
 #include "adit/localize/localizer_config.hpp"
+#include "adit/registration/surface_stats.hpp"
 #include "adit/trajectory.hpp"
 
 namespace adit::localize::detail {
@@ -21,7 +22,8 @@ struct PreparedScan {
   double radius = 0;           ///< m, largest distance of a coarse point from the centroid
   std::string orientation;     ///< "trajectory" or "interior"
   double points_per_cell = 1;  ///< fine points per correlation cell
-  double ms_downsample = 0, ms_normals = 0, ms_fpfh = 0;
+  registration::SurfaceStats surface;  ///< of the fine cloud (as the map's at pack time)
+  double ms_downsample = 0, ms_normals = 0, ms_fpfh = 0, ms_measure = 0;
   /// The middle trajectory position (offset frame), without a trajectory the centroid.
   Eigen::Vector3d middle() const {
     return origins.positions.empty()

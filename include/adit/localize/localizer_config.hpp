@@ -15,6 +15,7 @@
 #include "adit/registration/icp.hpp"
 #include "adit/registration/normals.hpp"
 #include "adit/registration/ransac.hpp"
+#include "adit/registration/surface_stats.hpp"
 
 namespace adit::localize {
 
@@ -111,9 +112,9 @@ struct LocalizerConfig {
   /// When nothing found fits (`no_overlap`), the scan's descriptors are matched again with
   /// this many times `matching.checks` (1: never) and searched as before, ahead of the drift
   /// search. Which neighbours the approximate FPFH search returns depends on the package's
-  /// randomized kd-trees, which `adit-map pack` builds anew each time (FLANN seeds them from
-  /// std::random_device): of six packs of the demo map, one left zeb_revo_20m_04
-  /// `no_overlap` (45.7 m off); at 256 and 512 checks that package localizes it (0.02 m).
+  /// randomized kd-trees (their seed is recorded in the package): of six packs of the demo
+  /// map with unseeded trees, one left zeb_revo_20m_04 `no_overlap` (45.7 m off); at 256 and
+  /// 512 checks that package localizes it (0.02 m).
   int rematch_checks_factor = 4;
   /// ... and RANSAC draws this many times its sample floor (1: as many as the first search).
   /// A 6-DoF iPad scan has few correspondences and few true ones among them (a 3-point
@@ -253,6 +254,22 @@ struct LocalizerConfig {
   /// and ZEB-REVO sections (42) and negatives (14) did not change. Those figures predate
   /// `icp_fine_kernel`: much of that 0.2-0.5 deg was dust, which the kernel now discounts.
   double gravity_tilt_sigma_deg = 0.2;
+  /// The scan's surface is measured on its fine cloud (as the map's at pack time), on at
+  /// most this many points.
+  registration::SurfaceStatsConfig scan_surface = [] {
+    registration::SurfaceStatsConfig c;
+    c.max_samples = 5000;
+    return c;
+  }();
+  /// The verification band (`verification.distance`, m) of a call is band_sigmas times the
+  /// fit sigma measured from map and scan (SurfaceStats::residual_m of each: the residual
+  /// scale of a true fit), at least the configured distance (below which ICP's convergence on
+  /// the map's voxels, not noise, limits a true fit) and at most max_band_cells of the map's
+  /// cell (a wider band admits poses slid across the drift). The residual test
+  /// (VerdictConfig::max_rmse_ratio) and the fine ICP kernel scale with it.
+  /// docs/calibration.md has the figures.
+  double band_sigmas = 3.0;
+  double max_band_cells = 0.4;
   VerificationConfig verification;
   VerdictConfig verdict;
 };

@@ -35,7 +35,20 @@ struct Hypothesis {
   double free_space_violation = 0;  ///< share of scan rays passing through map rock
 };
 
+/// What the Localizer measured of the scan and the map (registration/surface_stats.hpp) and
+/// the verification band it derived from them.
+struct Measured {
+  double scan_spacing_m = 0;   ///< median nearest-neighbour distance in the fine cloud
+  double scan_noise_m = 0;     ///< robust sigma of the scan's points about local planes
+  double map_noise_m = 0;      ///< the same of the map, recorded at pack time
+  double scan_residual_m = 0;  ///< robust sigma of fine points against the scan's coarse planes
+  double map_residual_m = 0;   ///< the same of the map, recorded at pack time
+  double fit_sigma_m = 0;      ///< sqrt((scan^2 + map^2) / 2) of the residuals: a true fit's
+  double band_m = 0;           ///< verification distance used
+};
+
 struct Quality {
+  Measured measured;
   double inlier_rmse_m = 0;
   double fitness = 0;
   int inliers = 0;
