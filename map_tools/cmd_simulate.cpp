@@ -60,6 +60,9 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_flag("--mapping-raw", cfg->mapping_raw,
                 "also write every mapping-run frame and the mapping IMU (large)");
   cmd->add_option("--map-voxel", cfg->map_voxel_m, "map cloud spacing, m")->capture_default_str();
+  cmd->add_option("--range-noise", cfg->range_sigma_m,
+                  "every sensor's range noise, m (1 sigma; mapping run included; default: each "
+                  "sensor's own, VLP-16 0.02, ZEB-REVO 0.015, iPad 0.01)");
   cmd->add_option("--local-voxel", cfg->local_voxel_m, "local cloud spacing, m (0: every point)")
       ->capture_default_str();
   cmd->add_option("--resolution", cfg->mesh.resolution_m, "mine mesh resolution, m")

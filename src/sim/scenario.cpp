@@ -117,12 +117,20 @@ MotionConfig motion_for(const SensorSpec& s) {
   return m;
 }
 
+// The sensor as this scenario runs it: its own spec, or with the scenario's range noise.
+SensorSpec scenario_sensor(const ScenarioConfig& c, const std::string& name) {
+  SensorSpec s = sensor(name);
+  if (c.range_sigma_m > 0) s.range_sigma_m = c.range_sigma_m;
+  return s;
+}
+
 void validate(const ScenarioConfig& c) {
   const auto bad = [](const std::string& what) {
     throw std::invalid_argument("simulate: " + what);
   };
   if (!(c.map_voxel_m > 0.01 && c.map_voxel_m <= 2)) bad("map_voxel_m must be in (0.01, 2] m");
   if (!(c.local_voxel_m >= 0 && c.local_voxel_m <= 2)) bad("local_voxel_m must be in [0, 2] m");
+  if (!(c.range_sigma_m >= 0 && c.range_sigma_m <= 0.5)) bad("range_sigma_m must be in [0, 0.5] m");
   if (!(c.map_frame_spacing_m > 0.1)) bad("map_frame_spacing_m must be > 0.1 m");
   if (c.sensors.empty()) bad("no sensors given");
   for (const auto& s : c.sensors) (void)sensor(s);
@@ -258,7 +266,7 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const fs::path& 
       &mine.mesh, &caster, config.dust ? global_dust(layout, rng) : std::vector<DustCloud>{}, {}};
 
   // --- mapping run -------------------------------------------------------------
-  const SensorSpec& mspec = sensor(config.mapping_sensor);
+  const SensorSpec mspec = scenario_sensor(config, config.mapping_sensor);
   const MotionConfig mmotion = motion_for(mspec);
   const auto legs = mapping_route(layout, 2.5);
   const Trajectory mtraj = make_trajectory(legs, mmotion, 0.0, stream_seed(config.seed, "mapping"));
@@ -410,7 +418,7 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const fs::path& 
   json sections = json::array();
   for (std::size_t si = 0; si < plans.size(); ++si) {
     const Plan& plan = plans[si];
-    const SensorSpec& spec = sensor(plan.sensor);
+    const SensorSpec spec = scenario_sensor(config, plan.sensor);
     const Drift& d = layout.drifts[plan.drift];
     const std::vector<Eigen::Vector3d> path = sub_path(d, plan.from, plan.to);
     const std::uint64_t sseed = stream_seed(config.seed, "section", si);
@@ -531,7 +539,7 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const fs::path& 
   // --- manifest --------------------------------------------------------------------
   json sensors_json = json::object();
   for (const auto& name : config.sensors) {
-    const SensorSpec& s = sensor(name);
+    const SensorSpec s = scenario_sensor(config, name);
     sensors_json[name] = {
         {"description", s.description},
         {"frame_rate_hz", s.frame_rate_hz},
@@ -550,6 +558,7 @@ ScenarioSummary generate_scenario(const ScenarioConfig& config, const fs::path& 
                            {"seed", config.seed},
                            {"mesh_resolution_m", mesh_config.resolution_m},
                            {"triangles", mine.mesh.size()}};
+  if (config.range_sigma_m > 0) manifest["generator"]["range_sigma_m"] = config.range_sigma_m;
   manifest["frames"] = {
       {"mapping",
        "the mapping run's own frame: origin at its first pose, x along its first heading, z up; "

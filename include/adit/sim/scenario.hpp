@@ -35,6 +35,9 @@ struct ScenarioConfig {
   int negative_sections = 2;  ///< sections on drifts not in the map
   double negative_length_m = 20;
   double local_voxel_m = 0.05;  ///< local cloud spacing (0 keeps every point)
+  /// > 0: every sensor's Gaussian range noise (m, 1 sigma), the mapping run's included;
+  /// 0: each sensor's own (sensor.hpp).
+  double range_sigma_m = 0;
   /// Which sections get raw frames and IMU: "all", "none", or a section id.
   std::string raw_frames = "all";
   int flash_frame_stride = 6;      ///< flash sensor: keep every n-th frame (60 Hz -> 10 Hz)
