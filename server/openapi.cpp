@@ -350,8 +350,8 @@ constexpr const char* kDocument = R"json({
             "properties": {
               "measured": {
                 "type": "object",
-                "description": "What was measured of scan and map, and the verification band derived from it: band_m = 3 x fit_sigma_m, at least 0.10 m and at most 0.4 of the map's cell (0.2 m for 0.5 m cells).",
-                "required": ["scan_spacing_m", "scan_noise_m", "map_noise_m", "scan_residual_m", "map_residual_m", "fit_sigma_m", "band_m"],
+                "description": "What was measured of scan and map, and the verification band derived from it: band_m = 3 x fit_sigma_m, or 3 x the best fit's own residual sigma when wider (band_seen_m), at least 0.10 m and at most 0.4 of the map's cell (0.2 m for 0.5 m cells).",
+                "required": ["scan_spacing_m", "scan_noise_m", "map_noise_m", "scan_residual_m", "map_residual_m", "fit_sigma_m", "band_m", "band_seen_m"],
                 "properties": {
                   "scan_spacing_m": {"type": "number", "description": "Median nearest-neighbour distance of the scan's fine cloud."},
                   "scan_noise_m": {"type": "number", "description": "Robust sigma of the scan's points about local planes."},
@@ -359,7 +359,8 @@ constexpr const char* kDocument = R"json({
                   "scan_residual_m": {"type": "number", "description": "Robust sigma of the scan's fine points against the planes of its own 0.5 m cloud, as verification measures scan against map."},
                   "map_residual_m": {"type": "number", "description": "The same of the map, recorded at pack time."},
                   "fit_sigma_m": {"type": "number", "description": "sqrt((scan_residual^2 + map_residual^2) / 2): a true fit's residual scale."},
-                  "band_m": {"type": "number", "description": "Point-to-plane distance within which a scan point supports a pose."}
+                  "band_m": {"type": "number", "description": "Point-to-plane distance within which a scan point supports a pose."},
+                  "band_seen_m": {"type": "number", "description": "3 x the robust sigma of the first best fit's residuals; when wider than the predicted band, the band widened to it (up to the cap) and every candidate was scored again."}
                 }
               },
               "inlier_rmse_m": {"type": "number"},

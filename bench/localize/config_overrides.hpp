@@ -101,6 +101,7 @@ inline const std::map<std::string, Setter>& config_setters() {
       {"drift_search.refine_distance", [](C& c, double v) { c.drift_search.refine_distance = v; }},
       {"band_sigmas", set(&C::band_sigmas)},  // 0: the fixed verification.distance
       {"max_band_cells", set(&C::max_band_cells)},
+      {"widen_band", set(&C::widen_band)},
       {"verification.distance", [](C& c, double v) { c.verification.distance = v; }},
       {"verdict.min_score", [](C& c, double v) { c.verdict.min_score = v; }},
       {"verdict.max_rmse_ratio", [](C& c, double v) { c.verdict.max_rmse_ratio = v; }},

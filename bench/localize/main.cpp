@@ -278,7 +278,8 @@ json run_section(const adit::localize::Localizer& loc, const json& sec, const js
                      {"fit_sigma_m", m.fit_sigma_m},
                      {"scan_residual_m", m.scan_residual_m},
                      {"map_residual_m", m.map_residual_m},
-                     {"band_m", m.band_m}};
+                     {"band_m", m.band_m},
+                     {"band_seen_m", m.band_seen_m}};
     r["fitness"] = res.quality.fitness;
     r["inliers"] = res.quality.inliers;
     r["degenerate_directions"] = res.quality.degenerate_directions;
@@ -300,7 +301,8 @@ json run_section(const adit::localize::Localizer& loc, const json& sec, const js
                       {"fitness", h.fitness},
                       {"inlier_rmse_m", h.inlier_rmse_m},
                       {"inliers", h.inliers},
-                      {"free_space_violation", h.free_space_violation}});
+                      {"free_space_violation", h.free_space_violation},
+                      {"residual_sigma_m", h.residual_sigma_m}});
     }
     r["hypotheses"] = hyps;
     r["first_correct_hypothesis"] = first_correct;

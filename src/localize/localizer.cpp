@@ -170,8 +170,19 @@ std::vector<registration::Hypothesis> search_elsewhere(const detail::PreparedSca
 
 using detail::Refined;
 
-// The call's verification band from the measured noise of scan and map; the fine ICP's
-// robust kernel widens with it (both were calibrated together at the configured distance).
+// The widest band a call may use: max_band_cells of the map's cell, at least the configured.
+double max_band(const LocalizerConfig& c, double base) {
+  return std::max(base, c.max_band_cells * c.coarse.voxel_size);
+}
+
+// Sets the call's band; the fine ICP's robust kernel widens with it (both were calibrated
+// together at the configured distance `base`).
+void set_band(LocalizerConfig& c, double base, double kernel_base, double band) {
+  c.verification.distance = band;
+  if (base > 0) c.icp_fine_kernel_scale = kernel_base * band / base;
+}
+
+// The call's verification band from the measured residuals of scan and map.
 Measured adopt_band(const registration::SurfaceStats& scan, const registration::SurfaceStats& map,
                     LocalizerConfig& c) {
   Measured m;
@@ -184,10 +195,8 @@ Measured adopt_band(const registration::SurfaceStats& scan, const registration::
   const double base = c.verification.distance;
   double band = base;
   if (base > 0 && std::isfinite(m.fit_sigma_m) && m.fit_sigma_m > 0)
-    band = std::clamp(c.band_sigmas * m.fit_sigma_m, base,
-                      std::max(base, c.max_band_cells * c.coarse.voxel_size));
-  c.verification.distance = band;
-  if (base > 0) c.icp_fine_kernel_scale *= band / base;
+    band = std::clamp(c.band_sigmas * m.fit_sigma_m, base, max_band(c, base));
+  set_band(c, base, c.icp_fine_kernel_scale, band);
   m.band_m = band;
   return m;
 }
@@ -374,6 +383,23 @@ LocalizationResult Localizer::localize(const PointCloud& scan, const Trajectory&
     stage("drift_search");
     consider(along, true);
     stage("drift_refine");
+  }
+  // The clouds predict a true fit's residual scale; a map that bends or a mine that changed
+  // spreads it wider, and such a fit is refused on the residual test even after the rematch
+  // and the drift search. The band then widens to what the best candidate's residuals show (up to
+  // the cap), every candidate is scored again in it, and the verdict is taken again.
+  if (verdict.residuals_wide && cfg.widen_band) {
+    const double seen = cfg.band_sigmas * refined.front().h.residual_sigma_m;
+    r.quality.measured.band_seen_m = seen;
+    const double base = impl_->config.verification.distance;
+    const double widened = std::min(seen, max_band(cfg, base));
+    if (std::isfinite(widened) && widened > cfg.verification.distance && base > 0) {
+      set_band(call_config, base, impl_->config.icp_fine_kernel_scale, widened);
+      r.quality.measured.band_m = cfg.verification.distance;
+      detail::rescore(refined, q, surface, cfg);
+      detail::merge(refined, {}, q, surface, cfg);
+      verdict = judge();
+    }
   }
   // Before a fit is called unique: where else does the map look like the place it found?
   // Each copy of that place is a precise competitor.

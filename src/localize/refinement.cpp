@@ -74,6 +74,7 @@ void verify_fine(Refined& x, const PreparedScan& q, const MapSurface& map,
   x.h.inlier_rmse_m = v.rmse;
   x.h.inliers = v.supported;
   x.h.free_space_violation = v.violation;
+  x.h.residual_sigma_m = v.residual_sigma;
 }
 
 // The best pose's information and residual over the whole fine cloud, not the subset (once
@@ -176,6 +177,12 @@ Refinement refine(const PreparedScan& q, const std::vector<registration::Hypothe
   }
   hooks.stage("verification");
   return out;
+}
+
+void rescore(std::vector<Refined>& candidates, const PreparedScan& q, const MapSurface& map,
+             const LocalizerConfig& cfg) {
+  for (auto& x : candidates) verify_fine(x, q, map, cfg);
+  std::stable_sort(candidates.begin(), candidates.end(), by_score);
 }
 
 void merge(std::vector<Refined>& into, std::vector<Refined> more, const PreparedScan& q,

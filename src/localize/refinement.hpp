@@ -48,6 +48,10 @@ bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, const Loc
 Refinement refine(const PreparedScan& q, const std::vector<registration::Hypothesis>& hypotheses,
                   const MapSurface& map, const LocalizerConfig& cfg, const RefineHooks& hooks);
 
+/// Verifies every candidate again with cfg's verification (another band), best first.
+void rescore(std::vector<Refined>& candidates, const PreparedScan& q, const MapSurface& map,
+             const LocalizerConfig& cfg);
+
 /// Adds `more` to `into` (those not the same pose as one there), best score first; the best
 /// gets its information over the whole fine cloud, unless it has it already.
 void merge(std::vector<Refined>& into, std::vector<Refined> more, const PreparedScan& q,

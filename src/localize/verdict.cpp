@@ -66,6 +66,7 @@ Verdict decide(const VerdictInput& in, const VerdictConfig& config) {
         100 * best, 100 * config.min_score);
   } else if (in.hypotheses[0].inlier_rmse_m > config.max_rmse_ratio * in.verification_distance) {
     v.reason = Reason::no_overlap;
+    v.residuals_wide = true;
     v.detail = format(
         "the best fit's residuals spread over the whole inlier band (RMSE %.3f m, a match "
         "stays under %.3f m): the map has a drift that resembles the scan, not the scan's",

@@ -270,6 +270,9 @@ struct LocalizerConfig {
   /// docs/calibration.md has the figures.
   double band_sigmas = 3.0;
   double max_band_cells = 0.4;
+  /// A best fit refused because its residuals fill the band (a bent map, a changed mine) gets
+  /// a second verdict in a band of band_sigmas x its own residuals' core sigma (up to the cap).
+  bool widen_band = true;
   VerificationConfig verification;
   VerdictConfig verdict;
 };

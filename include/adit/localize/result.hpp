@@ -33,6 +33,7 @@ struct Hypothesis {
   double inlier_rmse_m = 0;
   int inliers = 0;
   double free_space_violation = 0;  ///< share of scan rays passing through map rock
+  double residual_sigma_m = 0;      ///< robust sigma of its residuals past the band
 };
 
 /// What the Localizer measured of the scan and the map (registration/surface_stats.hpp) and
@@ -45,6 +46,7 @@ struct Measured {
   double map_residual_m = 0;   ///< the same of the map, recorded at pack time
   double fit_sigma_m = 0;      ///< sqrt((scan^2 + map^2) / 2) of the residuals: a true fit's
   double band_m = 0;           ///< verification distance used
+  double band_seen_m = 0;      ///< band_sigmas x the first best fit's residual sigma
 };
 
 struct Quality {

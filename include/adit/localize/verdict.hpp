@@ -69,6 +69,7 @@ struct Verdict {
   double ambiguity_ratio = 0;
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
   std::vector<std::string> degenerate_directions;
+  bool residuals_wide = false;  ///< refused because the best fit's residuals fill the band
 };
 
 struct VerdictInput {

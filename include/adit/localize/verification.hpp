@@ -27,6 +27,10 @@ struct Verification {
   double coverage = 0;   ///< share of the scan's occupied coverage cells with support
   double violation = 0;  ///< share of tested rays through map rock
   double rmse = 0;       ///< m, point-to-plane RMS over supported points
+  /// m, sigma of the core of the distances up to 3 x `distance` of points whose nearest map
+  /// point agrees in normal (a half-normal beside a uniform background): how wide this pose's
+  /// residuals are, seen past the band and apart from what the map lacks
+  double residual_sigma = 0;
   int supported = 0;
   double score = 0;  ///< support * coverage-weighted * free-space factor, in [0, 1]
 };
