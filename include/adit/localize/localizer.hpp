@@ -43,6 +43,9 @@ class UnusableInput : public std::runtime_error {
 };
 
 struct LocalizerConfig;  // defined in localizer_config.hpp
+namespace detail {
+class LocalizeCall;  // one call's stages (src/localize/localize_call.hpp)
+}
 
 class Localizer {
  public:
@@ -60,6 +63,7 @@ class Localizer {
 
  private:
   struct Impl;
+  friend class detail::LocalizeCall;
   std::unique_ptr<Impl> impl_;
 };
 
