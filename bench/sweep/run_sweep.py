@@ -13,6 +13,11 @@ off otherwise, refused by reason, negatives localized, and the median measured b
   bench/sweep/run_sweep.py --build-dir build --out bench/results/localize-sweep.json
   bench/sweep/run_sweep.py --noises 0.03 --spacings 0.2 --bends 0 --presets regular_drift \\
       --sections 4 --negatives 1 --out /tmp/one-cell.json      # one cell, quickly
+  bench/sweep/run_sweep.py --noises 0 --spacings 0 --bends 0 --sim-map-voxel 0 --sections 0 \\
+      --sensors vlp16,zeb_revo,ipad --lengths 10,20,30 --seeds 4,5 --out P.json
+                                   # the presets as the simulator makes them (issue 28's
+                                   # "default noise" check); add --set/--pack-arg for a peer
+  bench/sweep/run_sweep.py --table SUMMARY.json   # a summary's tables as Markdown
 
 Standard library only; cached scenarios are reused when their arguments match.
 """
@@ -39,11 +44,17 @@ def run(cmd):
 
 
 def simulate(b, a, preset, seed, noise, work):
-    out = os.path.join(work, "scenarios", f"{preset}_s{seed}_n{noise:g}_k{a.sections}")
-    args = ["simulate", "--preset", preset, "--seed", str(seed), "--range-noise", str(noise),
-            "--map-voxel", "0.05", "--sensors", *a.sensors.split(","), "--lengths",
-            *a.lengths.split(","), "--sections", str(a.sections), "--negatives",
-            str(a.negatives), "--raw-frames", "none", "--quiet"]
+    """noise 0: each sensor's own; --sim-map-voxel 0: the simulator's default map spacing."""
+    out = os.path.join(work, "scenarios",
+                       f"{preset}_s{seed}_n{noise:g}_k{a.sections}_m{a.sim_map_voxel:g}")
+    args = ["simulate", "--preset", preset, "--seed", str(seed)]
+    if noise > 0:
+        args += ["--range-noise", str(noise)]
+    if a.sim_map_voxel > 0:
+        args += ["--map-voxel", str(a.sim_map_voxel)]
+    args += ["--sensors", *a.sensors.split(","), "--lengths", *a.lengths.split(","),
+             "--sections", str(a.sections), "--negatives", str(a.negatives),
+             "--raw-frames", "none", "--quiet"]
     stamp = os.path.join(out, "args.json")
     if os.path.exists(stamp) and json.load(open(stamp)) == args:
         return os.path.join(out, "manifest.json")
@@ -54,7 +65,7 @@ def simulate(b, a, preset, seed, noise, work):
 
 
 def cell_run(b, a, manifest, spacing, bend, tag, work):
-    vdir = os.path.join(work, "variants", f"{tag}_v{spacing:g}_b{bend:g}")
+    vdir = os.path.join(work, "variants", f"{tag}_v{spacing:g}_b{bend:g}_{a.label}")
     result = os.path.join(vdir, f"result_{a.label}.json")
     if os.path.exists(result) and not a.fresh:
         return json.load(open(result))
@@ -63,7 +74,8 @@ def cell_run(b, a, manifest, spacing, bend, tag, work):
     vman = os.path.join(vdir, "manifest.json")
     pkg = os.path.join(vdir, "map.adm")
     run([b("map_tools/adit-map"), "pack", os.path.join(vdir, "map_grid.las"), "--trajectory",
-         os.path.join(vdir, "trajectory_grid.tum"), "--crs", "EPSG:32652", "-o", pkg])
+         os.path.join(vdir, "trajectory_grid.tum"), "--crs", "EPSG:32652", "-o", pkg,
+         *a.pack_arg])
     cmd = [b("bench/localize/adit-bench-localize"), "--map", pkg, "--manifest", vman,
            "--out", result, "--seed", "1"]
     if a.gravity:
@@ -108,7 +120,35 @@ def summarize(cells):
     return out
 
 
+def markdown(summary, sensor="all"):
+    """Tables of correct / sections per noise (rows) x spacing (columns), one per bend."""
+    cells = [c for c in summary["cells"] if c["sensor"] == sensor]
+    spacings = sorted({c["spacing_m"] for c in cells})
+    lines = []
+    for bend in sorted({c["bend_m"] for c in cells}):
+        lines += [f"Bend {bend:g} m at 100 m ({sensor}): correct / in-map sections "
+                  "(wrong > 1 m; negatives localized / negatives)", "",
+                  "| noise \\ spacing | " + " | ".join(f"{s:g} m" for s in spacings) + " |",
+                  "|---|" + "---|" * len(spacings)]
+        for noise in sorted({c["noise_m"] for c in cells}):
+            row = []
+            for sp in spacings:
+                c = next((c for c in cells if c["noise_m"] == noise and c["spacing_m"] == sp
+                          and c["bend_m"] == bend), None)
+                row.append("–" if c is None else
+                           f"{c['correct']}/{c['sections']} ({c['wrong']}; "
+                           f"{c['negatives_localized']}/{c['negatives']})")
+            lines.append(f"| {noise:g} m | " + " | ".join(row) + " |")
+        lines.append("")
+    return "\n".join(lines)
+
+
 def main():
+    if len(sys.argv) == 3 and sys.argv[1] == "--table":  # a summary's tables as Markdown
+        summary = json.load(open(sys.argv[2]))
+        for sensor in ["all"] + sorted({c["sensor"] for c in summary["cells"]} - {"all"}):
+            print(markdown(summary, sensor))
+        return
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build-dir", default=os.path.join(ROOT, "build"))
     ap.add_argument("--work", default=os.path.join(BENCH, "work", "sweep"))
@@ -120,7 +160,13 @@ def main():
     ap.add_argument("--bends", default="0,1")
     ap.add_argument("--sensors", default="vlp16,zeb_revo")
     ap.add_argument("--lengths", default="20,30")
-    ap.add_argument("--sections", type=int, default=8, help="in-map sections per scenario")
+    ap.add_argument("--sections", type=int, default=8,
+                    help="in-map sections per scenario (0: one per sensor and length)")
+    ap.add_argument("--sim-map-voxel", type=float, default=0.05,
+                    help="the simulated map's spacing before the variants thin it (0: the "
+                         "simulator's default); --spacings 0 keeps it")
+    ap.add_argument("--pack-arg", action="append", default=[],
+                    help="an argument for adit-map pack (e.g. --pack-arg=--fixed-isolated-radius)")
     ap.add_argument("--negatives", type=int, default=2)
     ap.add_argument("--gravity", action="store_true", help="gravity-aligned (default 6-DoF)")
     ap.add_argument("--set", action="append", default=[], help="NAME=VALUE for the Localizer")
@@ -136,7 +182,7 @@ def main():
         for noise in [float(x) for x in a.noises.split(",")]:
             for preset in a.presets.split(","):
                 manifest = simulate(b, a, preset, seed, noise, work)
-                tag = f"{preset}_s{seed}_n{noise:g}_k{a.sections}"
+                tag = f"{preset}_s{seed}_n{noise:g}_k{a.sections}_m{a.sim_map_voxel:g}"
                 for spacing in [float(x) for x in a.spacings.split(",")]:
                     for bend in [float(x) for x in a.bends.split(",")]:
                         res = cell_run(b, a, manifest, spacing, bend, tag, work)
