@@ -34,6 +34,7 @@
 #include <utility>
 #include <vector>
 
+#include "../common/pose_json.hpp"
 #include "adit/io/read.hpp"
 #include "adit/io/tum.hpp"
 #include "adit/localize/localizer.hpp"
@@ -46,6 +47,9 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
+
+using adit::bench::matrix_pose;
+using adit::bench::pose_json;
 
 struct Options {
   std::string map, manifest, out, label;
@@ -70,25 +74,6 @@ double peak_rss_mb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: kilobytes
-}
-
-Eigen::Isometry3d matrix_pose(const json& m) {
-  if (!m.is_array() || m.size() != 16) throw std::runtime_error("T_map_scan must be 16 numbers");
-  Eigen::Matrix4d M;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) M(r, c) = m[static_cast<std::size_t>(4 * r + c)].get<double>();
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = M.topLeftCorner<3, 3>();
-  T.translation() = M.topRightCorner<3, 1>();
-  return T;
-}
-
-json pose_json(const Eigen::Isometry3d& T) {
-  json a = json::array();
-  const Eigen::Matrix4d M = T.matrix();
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) a.push_back(M(r, c));
-  return a;
 }
 
 struct PoseError {

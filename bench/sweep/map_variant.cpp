@@ -17,12 +17,15 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "../common/pose_json.hpp"
 #include "adit/io/read.hpp"
 #include "adit/io/tum.hpp"
 #include "adit/io/write.hpp"
 #include "adit/registration/downsample.hpp"
 
 namespace fs = std::filesystem;
+using adit::bench::matrix_pose;
+using adit::bench::pose_json;
 using nlohmann::json;
 
 namespace {
@@ -53,23 +56,6 @@ struct Bend {
     return T;
   }
 };
-
-Eigen::Isometry3d matrix_pose(const json& m) {
-  Eigen::Matrix4d M;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) M(r, c) = m.at(static_cast<std::size_t>(4 * r + c)).get<double>();
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = M.topLeftCorner<3, 3>();
-  T.translation() = M.topRightCorner<3, 1>();
-  return T;
-}
-
-json pose_json(const Eigen::Isometry3d& T) {
-  json a = json::array();
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) a.push_back(T.matrix()(r, c));
-  return a;
-}
 
 // Centre and longest horizontal axis (principal direction) of the map, map frame.
 Bend bend_for(const adit::PointCloud& map, const Eigen::Vector3d& map_origin, double bend_m) {
