@@ -1,5 +1,7 @@
 #include "adit/localize/verification.hpp"
 
+#include "adit/registration/surface_stats.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -7,33 +9,6 @@
 #include <vector>
 
 namespace adit::localize {
-namespace {
-
-// The sigma of the residuals' core: |r| in [0, window] as a half-normal (the surface the scan
-// shares with the map) plus a uniform background (dust, equipment, what the map lacks), fitted
-// by a few EM steps on at most 2000 of them. A median would follow the background.
-double core_sigma(const std::vector<float>& r, double window, double start) {
-  if (r.size() < 10 || window <= 0) return 0.0;
-  const std::size_t step = std::max<std::size_t>(1, r.size() / 2000);
-  double sigma = start, share = 0.5;
-  for (int iter = 0; iter < 15; ++iter) {
-    double w_sum = 0, w_r2 = 0, n = 0;
-    for (std::size_t i = 0; i < r.size(); i += step, ++n) {
-      const double x = r[i];
-      const double core =
-          share * std::sqrt(2.0 / M_PI) / sigma * std::exp(-0.5 * x * x / (sigma * sigma));
-      const double w = core / (core + (1.0 - share) / window);
-      w_sum += w;
-      w_r2 += w * x * x;
-    }
-    if (w_sum <= 0) return 0.0;
-    share = std::clamp(w_sum / n, 0.01, 0.99);
-    sigma = std::max(1e-4, std::sqrt(w_r2 / w_sum));
-  }
-  return sigma;
-}
-
-}  // namespace
 
 Verification verify_hypothesis(const registration::Points& scan,
                                const registration::Normals& scan_normals, const RayOrigins& origins,
@@ -75,7 +50,7 @@ Verification verify_hypothesis(const registration::Points& scan,
   v.coverage =
       cells.empty() ? 0.0 : static_cast<double>(covered) / static_cast<double>(cells.size());
   v.rmse = v.supported ? std::sqrt(sum_sq / v.supported) : 0.0;
-  v.residual_sigma = core_sigma(agreeing, 3 * config.distance, config.distance / 3);
+  v.residual_sigma = registration::core_sigma(agreeing, 3 * config.distance, config.distance / 3);
   v.violation =
       free_space_violation(scan, scan_normals, origins, T_map_scan, occupancy, config.free_space);
   const double free_factor = std::max(0.0, 1.0 - config.free_space_weight * v.violation);

@@ -96,12 +96,34 @@ SurfaceStats measure_thinned(const Points& points, double cell, const SurfaceSta
   return measure_surface(PointIndex(std::move(thinned)), c);
 }
 
+double core_sigma(const std::vector<float>& r, double window, double start) {
+  if (r.size() < 10 || window <= 0 || start <= 0) return 0.0;
+  const std::size_t step = std::max<std::size_t>(1, r.size() / 2000);
+  double sigma = start, share = 0.5;
+  for (int iter = 0; iter < 15; ++iter) {
+    double w_sum = 0, w_r2 = 0, n = 0;
+    for (std::size_t i = 0; i < r.size(); i += step, ++n) {
+      const double x = r[i];
+      if (x > window) continue;
+      const double core =
+          share * std::sqrt(2.0 / M_PI) / sigma * std::exp(-0.5 * x * x / (sigma * sigma));
+      const double w = core / (core + (1.0 - share) / window);
+      w_sum += w;
+      w_r2 += w * x * x;
+    }
+    if (w_sum <= 0) return 0.0;
+    share = std::clamp(w_sum / n, 0.01, 0.99);
+    sigma = std::max(1e-4, std::sqrt(w_r2 / w_sum));
+  }
+  return sigma;
+}
+
 void measure_residual(const Points& fine, const PointIndex& coarse, const Normals& normals,
                       double max_distance, SurfaceStats& s, const SurfaceStatsConfig& c) {
   s.residual_samples = 0;
   s.residual_m = 0;
   if (fine.empty() || normals.size() != coarse.size()) return;
-  std::vector<double> residual;
+  std::vector<float> residual;
   std::vector<Neighbor> nb;
   for (const std::size_t i : sample(fine.size(), c.max_samples)) {
     coarse.knn(fine[i], 2, nb);  // the point itself may be one of the coarse points
@@ -110,13 +132,12 @@ void measure_residual(const Points& fine, const PointIndex& coarse, const Normal
       if (x.squared_distance > max_distance * max_distance) break;
       const auto k = static_cast<std::size_t>(x.index);
       if (normals[k].allFinite())
-        residual.push_back(
-            std::abs(static_cast<double>(normals[k].dot(fine[i] - coarse.points()[k]))));
+        residual.push_back(std::abs(normals[k].dot(fine[i] - coarse.points()[k])));
       break;
     }
   }
   s.residual_samples = static_cast<int>(residual.size());
-  s.residual_m = 1.4826 * quantile(residual, 0.5);
+  s.residual_m = core_sigma(residual, c.residual_window, c.residual_window / 10);
 }
 
 double fit_sigma(const SurfaceStats& a, const SurfaceStats& b) {

@@ -11,6 +11,8 @@
 // once each; each cloud's own residual holds its noise twice and the roughness once, so the
 // two clouds' residuals combine into a true fit's (fit_sigma).
 
+#include <vector>
+
 #include "adit/registration/point_index.hpp"
 #include "adit/registration/types.hpp"
 
@@ -27,6 +29,8 @@ struct SurfaceStatsConfig {
   /// Neighbourhoods flatter than this along their second axis (lambda_mid / lambda_max) lie
   /// on a line (a scan ring, an edge), not a surface: not measured.
   double min_planarity = 0.05;
+  /// Residuals up to this (m) enter the core fit: three of the configured 0.1 m bands.
+  double residual_window = 0.3;
 };
 
 struct SurfaceStats {
@@ -38,7 +42,7 @@ struct SurfaceStats {
   double noise_m = 0;        ///< robust sigma (1.4826 x median |r|) of plane residuals
   double noise_p90_m = 0;    ///< 90th percentile of |r|
   int residual_samples = 0;  ///< fine points with a coarse neighbour with a normal
-  double residual_m = 0;     ///< robust sigma of fine-to-coarse plane distances
+  double residual_m = 0;     ///< core sigma of fine-to-coarse plane distances (core_sigma)
 };
 
 /// Deterministic: the sample is every (n / max_samples)-th point.
@@ -54,6 +58,12 @@ SurfaceStats measure_thinned(const Points& points, double cell,
 void measure_residual(const Points& fine, const PointIndex& coarse, const Normals& coarse_normals,
                       double max_distance, SurfaceStats& stats,
                       const SurfaceStatsConfig& config = {});
+
+/// The sigma of a residual distribution's core: |r| in [0, window] as a half-normal (the
+/// surface) beside a uniform background (dust, edges, what the other cloud lacks), fitted by
+/// EM from `start` on at most 2000 of them; 0 with fewer than 10. A median follows the
+/// background once it is a large share (iPad scans are about half dust).
+double core_sigma(const std::vector<float>& r, double window, double start);
 
 /// The sigma of a true fit's residuals between two measured clouds:
 /// sqrt((a.residual^2 + b.residual^2) / 2).
