@@ -22,6 +22,7 @@
 
 namespace adit::localize {
 
+/// The measurements behind these defaults: docs/calibration-history.md.
 struct DriftSearchConfig {
   bool enabled = true;
   double place_spacing = 2.0;    ///< m between places along a drift
@@ -31,21 +32,8 @@ struct DriftSearchConfig {
   int score_points = 128;        ///< scan points counted per candidate (evenly strided)
   double hit_voxel = 1.0;        ///< m, cells of mapped surface a counted point must land in
   double hit_normal_deg = 45.0;  ///< ... facing as the point's normal does, within this
-  /// Best candidates settled into the cross-section (0: none). The demo's ipad_10m_02, a
-  /// handheld walk up a plain crosscut, was `no_overlap`: its true place's candidates
-  /// started about 2 m and 5-7 deg off (ranked 447-1223 of 15 024), outside ICP's reach.
-  /// Settled, the best is the truth (0.09 m, 0.35 deg; `ambiguous` at ratio 0.70). On the
-  /// calibration sets `no_overlap` answers became `ambiguous` (look-alikes: 6-DoF 13 -> 6,
-  /// with stray points 47 -> 32, gravity-aligned 4 -> 2; feature presets 8 -> 6, 4 -> 3),
-  /// no answer became wrong and no right one changed. A refused scan pays ~0.1 s more.
-  /// 1500, not 500: a 6-DoF search tries 12 rolls per place, so 500 settled only a small
-  /// share of its candidates. On the 6-DoF sections that reach the drift search
-  /// (calibration seeds 1-3: 8 in-map, 42 negatives; new calibration seeds 9-11 of the five
-  /// feature presets: 3 iPad and 30 negatives) two `no_overlap` answers changed: one became
-  /// `ambiguous` (a twin), one correct (regular drift s10, iPad 10 m, 0.02 m); none was lost
-  /// and no negative localized. Gravity-aligned answers did not change (the 50 calibration
-  /// sections that reach it; 45 iPad sections and 30 negatives of the new seeds). A refused
-  /// 6-DoF scan's drift search took 321 -> 586 ms (mean of 30, machine loaded).
+  /// Best candidates settled into the cross-section (0: none): a handheld scan's true place
+  /// starts outside ICP's reach, and a 6-DoF search tries `roll_steps` rolls per place.
   int settle_candidates = 1500;
   double settle_voxel = 0.5;        ///< m, cells whose planes score a settling candidate
   double settle_normal_deg = 30.0;  ///< ... counted only where they face as the point does
@@ -55,11 +43,8 @@ struct DriftSearchConfig {
   int settle_moves = 8;             ///< most moves at each step size
   int rank_points = 1024;           ///< scan points whose support ranks the settled candidates
   /// See DriftQuery::rival_of. Support here is the settled candidates' ranking support
-  /// (rank_points). On the demo map the best candidate elsewhere had 0.50-0.55 of a found
-  /// fit's (the three sections that were rechecked); on twin drifts 0.69-0.91. On the twin
-  /// and straight-drift presets (seeds 1-3 and 2, Localizer seeds 1-2, four variants: 288
-  /// answers) 0.6 gave 18 right and 1 wrong, against 15 and 1 with no share; on the demo a
-  /// rechecked scan then skips the refinement.
+  /// (rank_points). Between what unrelated places reach and what twin drifts reach, so a
+  /// rechecked scan on a map without twins skips the refinement.
   double rival_share = 0.6;
   int max_hypotheses = 16;            ///< best distinct candidates, refined and returned
   double distinct_translation = 2.0;  ///< m; closer candidates are one

@@ -13,18 +13,11 @@
 
 namespace adit::localize {
 
+/// The measurements behind these defaults: docs/calibration-history.md.
 struct FreeSpaceConfig {
   /// m, edge of the occupancy voxels. Coarse voxels swell thin or small things in the map
   /// (something there while it was mapped and gone by scan time, pipes under the roof) into
-  /// a halo that rays grazing past them "cross". On twin_drifts seed 3 such a halo cost the true
-  /// pose of two ZEB scans 0.28-0.30 of their rays at 0.5 m (0.08-0.10 at 0.2 m; 0.00-0.08
-  /// at the twin), and both were localized on the twin 40 m off. On 6 presets x 108
-  /// sections (twin seeds 1-3, straight seed 2, intersection seed 1, curved seed 2; seeds
-  /// 1-2 of the Localizer) 0.2 m took the answers localized more than 1 m off from 2 to 0
-  /// (6-DoF) and 4 to 0 (gravity-aligned) for 1-2 correct answers turned ambiguous; on five
-  /// other presets (90 sections), with the slide probe, correct answers rose 71 -> 75
-  /// (6-DoF) and 74 -> 78 (gravity-aligned) as true poses stopped losing to their own halo
-  /// (bench/results/2026-12-15-localize-probe-voxel.json).
+  /// a halo that rays grazing past them "cross": at coarser voxels true poses lost to it.
   double voxel = 0.2;
   double skip_start = 0.5;  ///< m of each ray ignored next to the sensor
   double skip_end = 1.0;    ///< m of each ray ignored before its end point (the wall it hit)

@@ -18,6 +18,7 @@
 
 namespace adit::localize {
 
+/// The measurements behind these defaults: docs/calibration-history.md.
 struct LookAlikeConfig {
   bool enabled = true;
   /// m: the place is the map's surface this close to the scan's middle (its centroid
@@ -34,17 +35,8 @@ struct LookAlikeConfig {
   int max_validations = 200;
   /// Share of the place's surface within the RANSAC validation distance of the map where S
   /// puts it; below this the other place is not a look-alike. A copy that passes is only a
-  /// candidate: it is refined and judged by the verdict like any other. On the calibration
-  /// twins (seeds 1-3, both searches and with 5% stray points: 33 searches) the twin copy
-  /// scored 0.896-1.00, so 0.9 missed one (twin s3 VLP-16 20 m with stray points, then
-  /// `localized` beside an identical twin); from the wrong twin the copy can score less than
-  /// from the right one (0.896 and 0.898 in two held-out answers that 0.9 let through
-  /// `localized` on the twin 40 m away). Slides along a drift score up to 0.95 on the
-  /// feature presets and 0.87-0.88 in test_look_alikes' synthetic drift; they cost a refinement
-  /// and do not decide the verdict: 0.85 changed no verdict of 231 calibration sections per
-  /// search and made the one twin above `ambiguous`. Held out (seeds 4-8) the two wrong
-  /// answers became `ambiguous` with the truth first, three right twin answers `ambiguous`,
-  /// and nothing changed on the five feature presets.
+  /// candidate: it is refined and judged by the verdict like any other. Low enough for a twin
+  /// seen from the wrong twin; slides that pass cost only a refinement.
   double min_fitness = 0.85;
   int max_look_alikes = 4;  ///< best distinct S returned
 };
