@@ -73,9 +73,11 @@ TEST(Verdict, ResidualsSpreadOverTheBandAreNoOverlap) {
   const auto v = decide(in);
   EXPECT_FALSE(v.localized);
   EXPECT_EQ(v.reason, Reason::no_overlap);
+  EXPECT_TRUE(v.residuals_wide);  // the Localizer may judge it again in a wider band
   EXPECT_NE(v.detail.find("0.052"), std::string::npos) << v.detail;
   in.hypotheses[0].inlier_rmse_m = 0.030;  // at the sensor's noise: a match
   EXPECT_TRUE(decide(in).localized);
+  EXPECT_FALSE(decide(input({0.1}, well_constrained())).residuals_wide);  // poor support
   in.verification_distance = 0.20;  // the same residuals in a wider band are tight
   in.hypotheses[0].inlier_rmse_m = 0.052;
   EXPECT_TRUE(decide(in).localized);

@@ -139,3 +139,19 @@ TEST(SurfaceStats, FineToCoarseResidualHoldsTwoPointsNoise) {
   reg::measure_residual(fine, reg::PointIndex(coarse), up, 0.01, far);
   EXPECT_LT(far.residual_samples, 100);
 }
+
+TEST(SurfaceStats, CoreSigmaSeesThroughHalfDust) {
+  // Half the residuals a half-normal of sigma 2.5 cm, half uniform over the 0.3 m window (dust
+  // near the walls): the median would say ~5.6 cm, the core says 2.5.
+  std::mt19937 rng(3);
+  std::normal_distribution<float> surface(0.f, 0.025f);
+  std::uniform_real_distribution<float> dust(0.f, 0.3f);
+  std::bernoulli_distribution is_dust(0.5);
+  std::vector<float> r;
+  for (int i = 0; i < 4000; ++i) r.push_back(is_dust(rng) ? dust(rng) : std::abs(surface(rng)));
+  EXPECT_NEAR(reg::core_sigma(r, 0.3, 0.03), 0.025, 0.003);
+  std::vector<float> clean;
+  for (int i = 0; i < 4000; ++i) clean.push_back(std::abs(surface(rng)));
+  EXPECT_NEAR(reg::core_sigma(clean, 0.3, 0.03), 0.025, 0.002);
+  EXPECT_EQ(reg::core_sigma({0.01f, 0.02f}, 0.3, 0.03), 0.0);  // too few to say
+}
