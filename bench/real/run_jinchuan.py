@@ -63,6 +63,7 @@ def main():
     os.makedirs(a.work, exist_ok=True)
     manifest = json.load(open(os.path.join(a.pieces, "manifest.json")))
     split = {s["id"]: s.get("split", "?") for s in manifest["sections"]}
+    length = {s["id"]: s.get("length_m", 0) for s in manifest["sections"]}
     summary = {"tool": "bench/real/run_jinchuan.py", "pieces": len(split),
                "dropped_by_agreement": sum(1 for d in manifest.get("dropped", [])
                                            if "agree" in str(d.get("reason", ""))),
@@ -88,6 +89,9 @@ def main():
                           "refused": {k: v for k, v in c.items()
                                       if k not in ("correct", "wrong", "localized_off")},
                           "best_right": sum(1 for s in ss if s.get("first_correct_hypothesis") == 0),
+                          "pieces_16_30m": sum(1 for s in ss if length[s["id"]] >= 16),
+                          "correct_16_30m": sum(1 for s in ss if length[s["id"]] >= 16
+                                                and outcome(s) == "correct"),
                           "ms_p50": round(statistics.median(s["total_ms"] for s in ss)) if ss else None,
                           "band_m_p50": round(statistics.median(s["measured"]["band_m"] for s in ss), 3)
                           if ss else None}
