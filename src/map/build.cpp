@@ -103,13 +103,6 @@ void measure_input(const registration::Points& points, const BuildConfig& c, Bui
         iso.radius, raw.spacing_p90_m * std::sqrt(c.isolated_expected * iso.min_neighbors / M_PI));
 }
 
-registration::Points thinned(const registration::Points& points, double cell) {
-  registration::DownsampleConfig dc;
-  dc.voxel_size = static_cast<float>(cell);
-  dc.isolated.enabled = false;
-  return registration::downsample(points, dc).points;
-}
-
 }  // namespace
 
 MapContents build_map(const PointCloud& input, const Trajectory& trajectory, const std::string& crs,
@@ -131,7 +124,7 @@ MapContents build_map(const PointCloud& input, const Trajectory& trajectory, con
   report("measuring", 0.0);
   auto t = Clock::now();
   measure_input(cloud.points, c, stats);
-  const registration::Points fine = thinned(cloud.points, c.surface_cell);
+  const registration::Points fine = registration::thinned(cloud.points, c.surface_cell);
   if (fine.size() >= 2)
     stats.surface = registration::measure_surface(registration::PointIndex(fine), c.surface);
   registration::DownsampleConfig dc = c.downsample;

@@ -85,15 +85,19 @@ SurfaceStats measure_surface(const PointIndex& index, const SurfaceStatsConfig& 
   return s;
 }
 
-SurfaceStats measure_thinned(const Points& points, double cell, const SurfaceStatsConfig& c) {
-  if (points.size() < 2) return {};
-  if (cell <= 0) return measure_surface(PointIndex(points), c);
+Points thinned(const Points& points, double cell) {
+  if (cell <= 0) return points;
   DownsampleConfig dc;
   dc.voxel_size = static_cast<float>(cell);
   dc.isolated.enabled = false;
-  Points thinned = downsample(points, dc).points;
-  if (thinned.size() < 2) return {};
-  return measure_surface(PointIndex(std::move(thinned)), c);
+  return downsample(points, dc).points;
+}
+
+SurfaceStats measure_thinned(const Points& points, double cell, const SurfaceStatsConfig& c) {
+  if (points.size() < 2) return {};
+  Points t = thinned(points, cell);
+  if (t.size() < 2) return {};
+  return measure_surface(PointIndex(std::move(t)), c);
 }
 
 double core_sigma(const std::vector<float>& r, double window, double start) {

@@ -48,6 +48,10 @@ struct SurfaceStats {
 /// Deterministic: the sample is every (n / max_samples)-th point.
 SurfaceStats measure_surface(const PointIndex& index, const SurfaceStatsConfig& config = {});
 
+/// One point per `cell` (m; 0: all), nearest each cell's centre, no isolated-point removal:
+/// the cells map and scan are measured on.
+Points thinned(const Points& points, double cell);
+
 /// The points thinned to one per `cell` (m; 0: as they are) and measured: how the Localizer
 /// measures its fine clouds, so map and scan figures compare. Throws on non-finite points.
 SurfaceStats measure_thinned(const Points& points, double cell,
