@@ -102,7 +102,11 @@ inline const std::map<std::string, Setter>& config_setters() {
       {"band_sigmas", set(&C::band_sigmas)},  // 0: the fixed verification.distance
       {"max_band_cells", set(&C::max_band_cells)},
       {"widen_band", set(&C::widen_band)},
+      {"icp_min_step_band_share", set(&C::icp_min_step_band_share)},
+      {"fine_only_deciders", set(&C::fine_only_deciders)},
       {"verification.distance", [](C& c, double v) { c.verification.distance = v; }},
+      {"verification.num_threads",
+       [](C& c, double v) { c.verification.num_threads = static_cast<int>(v); }},
       {"verdict.min_score", [](C& c, double v) { c.verdict.min_score = v; }},
       {"verdict.max_rmse_ratio", [](C& c, double v) { c.verdict.max_rmse_ratio = v; }},
       {"verdict.ambiguity_ratio", [](C& c, double v) { c.verdict.ambiguity_ratio = v; }},

@@ -11,6 +11,7 @@ double max_band(const LocalizerConfig& c, double base) {
 
 void set_band(LocalizerConfig& c, double base, double kernel_base, double band) {
   c.verification.distance = band;
+  c.icp.min_step = c.icp_min_step_band_share * band;
   if (base > 0) c.icp_fine_kernel_scale = kernel_base * band / base;
 }
 

@@ -117,6 +117,7 @@ void LocalizeCall::rematch() {
   longer.max_iterations = std::max(rc.max_iterations, longer.min_iterations);
   const auto matches =
       match_features(map_.features(), map_.map->point_index().points(), q_, region_, cfg_, harder);
+  stage("rematch_match");
   const auto again = search_poses(q_, map_.map->point_index(), matches, longer, cfg_);
   stage("rematch");
   consider(again, false);
@@ -228,8 +229,11 @@ Verdict LocalizeCall::judge() const {
 // More hypotheses, refined like the first and judged with them.
 void LocalizeCall::consider(const std::vector<registration::Hypothesis>& more,
                             bool from_drift_search) {
-  Refinement extra =
-      refine(q_, more, surface_, cfg_, {[](const char*) {}, [this] { return out_of_time(); }});
+  const double passing = !refined_.empty() && refined_.front().h.score >= cfg_.verdict.min_score
+                             ? refined_.front().h.score
+                             : 0.0;
+  Refinement extra = refine(q_, more, surface_, cfg_,
+                            {[](const char*) {}, [this] { return out_of_time(); }}, passing);
   drop_tilted(extra.candidates);
   for (auto& x : extra.candidates) x.from_drift_search = from_drift_search;
   merge(refined_, std::move(extra.candidates), q_, surface_, cfg_);

@@ -36,6 +36,18 @@ bool is_duplicate(const std::vector<Refined>& done, const Eigen::Isometry3d& T,
                      [&](const Refined& o) { return same_pose(o.icp.T_target_source, T, cfg); });
 }
 
+// Whether a candidate whose coarse score is `coarse` can still decide the verdict, given the
+// best fine score so far that passes it (`passing`, 0: none): as a fit that passes, or as a
+// rival of one. A coarse score bounds the fine one when its band is at least as wide.
+bool may_decide(double coarse, double passing, const LocalizerConfig& cfg) {
+  if (!cfg.fine_only_deciders || cfg.verification.distance > cfg.coarse_verification.distance)
+    return true;
+  const VerdictConfig& v = cfg.verdict;
+  const double rival =
+      std::min({v.ambiguity_ratio, v.ambiguity_ratio_weak, v.ambiguity_ratio_drift});
+  return coarse >= v.min_score || (passing > 0 && coarse >= rival * passing);
+}
+
 bool by_score(const Refined& a, const Refined& b) {
   return a.h.score > b.h.score;
 }
@@ -114,7 +126,9 @@ std::vector<Refined> coarse_candidates(const PreparedScan& q,
   }
   registration::detail::parallel_chunks(static_cast<int>(candidates.size()), threads, [&](int i) {
     Refined& x = candidates[static_cast<std::size_t>(i)];
-    x.h.score = verify(q.coarse, q.coarse_normals, q, x, map, cfg.coarse_verification).score;
+    VerificationConfig one_thread = cfg.coarse_verification;  // candidates are the parallel part
+    one_thread.num_threads = 1;
+    x.h.score = verify(q.coarse, q.coarse_normals, q, x, map, one_thread).score;
   });
   std::stable_sort(candidates.begin(), candidates.end(), by_score);
   return candidates;
@@ -129,7 +143,8 @@ bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, const Loc
 }
 
 Refinement refine(const PreparedScan& q, const std::vector<registration::Hypothesis>& hypotheses,
-                  const MapSurface& map, const LocalizerConfig& cfg, const RefineHooks& hooks) {
+                  const MapSurface& map, const LocalizerConfig& cfg, const RefineHooks& hooks,
+                  double passing_best) {
   Refinement out;
   const std::vector<Refined> candidates = coarse_candidates(q, hypotheses, map, cfg);
   hooks.stage("icp_coarse");
@@ -138,27 +153,31 @@ Refinement refine(const PreparedScan& q, const std::vector<registration::Hypothe
     return out;
   }
 
-  // Fine ICP and the full verification only for the best few.
-  const registration::IcpConfig ic = fine_icp_config(cfg);
+  // Fine ICP and the full verification only for the best few, and after the first only for
+  // those that can still decide the verdict.
   std::vector<Refined>& refined = out.candidates;
   const double coarse_best = candidates.empty() ? 0.0 : candidates.front().h.score;
+  double passing = passing_best;
   for (const auto& c : candidates) {
     if (static_cast<int>(refined.size()) >= cfg.max_fine_hypotheses) break;
     if (c.h.score < cfg.fine_score_ratio * coarse_best) break;
+    if (!refined.empty() && !may_decide(c.h.score, passing, cfg)) break;  // nor will the rest
     Refined x;
     x.icp = fine_icp(q, map, c.icp.T_target_source, cfg);
     if (is_duplicate(refined, x.icp.T_target_source, cfg)) continue;
+    verify_fine(x, q, map, cfg);
+    if (x.h.score >= cfg.verdict.min_score) passing = std::max(passing, x.h.score);
     refined.push_back(std::move(x));
     if (hooks.out_of_time()) break;
   }
   hooks.stage("icp_fine");
-  for (auto& x : refined) verify_fine(x, q, map, cfg);
   std::stable_sort(refined.begin(), refined.end(), by_score);
   if (!refined.empty()) full_information(refined.front(), q, map, cfg);
 
   // A best fit weak along the drift may have a slid competitor no hypothesis proposed (its
   // ICP counts as verification).
   if (!refined.empty() && !hooks.out_of_time()) {
+    const registration::IcpConfig ic = fine_icp_config(cfg);
     const auto starts = slide_starts(refined.front().icp.T_target_source,
                                      refined.front().icp.information, cfg.slide_probe_m);
     registration::IcpConfig probe = ic;  // across the drift only: a few iterations settle it

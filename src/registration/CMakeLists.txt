@@ -7,10 +7,11 @@
 set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
 find_package(PCL 1.13 REQUIRED COMPONENTS common features)
 find_package(flann REQUIRED NO_MODULE)  # Debian libflann-dev; its headers need lz4
+find_package(TBB REQUIRED)               # Debian libtbb-dev: parallel_chunks' workers
 
 adit_component(registration
   PUBLIC_LIBS adit_io Eigen3::Eigen
-  PRIVATE_LIBS ${PCL_LIBRARIES} flann::flann_cpp lz4)
+  PRIVATE_LIBS ${PCL_LIBRARIES} flann::flann_cpp lz4 TBB::tbb)
 target_include_directories(adit_registration SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
 # RANSAC's inlier count is its inner loop: let -O2 vectorise it (the default "very cheap"

@@ -141,6 +141,8 @@ void validate(const Points& source, const PointIndex& target, const Normals& nor
     throw std::invalid_argument("align_icp: max_correspondence_distance must be positive");
   if (cfg.max_iterations < 0) throw std::invalid_argument("align_icp: max_iterations < 0");
   if (!(cfg.relative_rmse >= 0.0)) throw std::invalid_argument("align_icp: relative_rmse < 0");
+  if (!(cfg.min_step >= 0.0) || !std::isfinite(cfg.min_step))
+    throw std::invalid_argument("align_icp: min_step must be finite and >= 0");
   if (cfg.kernel != RobustKernel::none && !(cfg.kernel_scale > 0.0))
     throw std::invalid_argument("align_icp: kernel_scale must be positive");
   if (!(cfg.tilt_sigma >= 0.0) || !std::isfinite(cfg.tilt_sigma))
@@ -164,6 +166,14 @@ void fill(IcpResult& out, const Accum& a, std::size_t source_size, const IcpConf
   out.information = make_information(a.info, a.n, c, spread, cfg.information);
 }
 
+// The largest distance of a source point from the source frame's origin (m), about which
+// a step's rotation turns the source.
+double radius_about_origin(const Points& source) {
+  double r2 = 0;
+  for (const auto& p : source) r2 = std::max(r2, p.cast<double>().squaredNorm());
+  return std::sqrt(r2);
+}
+
 }  // namespace
 
 IcpResult align_icp(const Points& source, const PointIndex& target, const Normals& target_normals,
@@ -173,6 +183,7 @@ IcpResult align_icp(const Points& source, const PointIndex& target, const Normal
   Eigen::Isometry3d T = T_init;
   Accum cur = evaluate(source, target, target_normals, T, config);
   add_tilt_prior(cur, T.linear(), config);
+  const double radius = config.min_step > 0 ? radius_about_origin(source) : 0.0;
   for (int it = 0; it < config.max_iterations && cur.n >= kMinInliers; ++it) {
     // A tiny Levenberg term keeps steps bounded along unconstrained directions (a drift's axis).
     Matrix6d H = cur.H;
@@ -197,8 +208,9 @@ IcpResult align_icp(const Points& source, const PointIndex& target, const Normal
     const double d_fit = std::abs(static_cast<double>(nxt.n) - static_cast<double>(cur.n)) /
                          static_cast<double>(source.size());
     cur = std::move(nxt);
+    const double moved = delta.head<3>().norm() + angle * radius;
     if ((d_rmse < config.relative_rmse && d_fit < config.relative_rmse) ||
-        (delta.head<3>().norm() < 1e-9 && angle < 1e-10)) {
+        (delta.head<3>().norm() < 1e-9 && angle < 1e-10) || moved < config.min_step) {
       out.converged = true;
       break;
     }

@@ -142,3 +142,31 @@ TEST(Verification, CoverageCountsTheScansCellsThatHaveSupport) {
   EXPECT_EQ(none.coverage, 0.0);
   EXPECT_EQ(none.score, 0.0);
 }
+
+TEST(Verification, ResultDoesNotDependOnThreadCount) {
+  // Partly supported (a piece above the map's walls too) and slightly off, so that every
+  // figure is a sum over many points that are and are not supported.
+  WallMap w;
+  w.add_piece(0.f);
+  w.add_piece(-10.f);
+  const auto& [map_normals, map, index, grid, scan, scan_normals] = w;
+  RayOrigins origins;
+  origins.positions = {Eigen::Vector3f(3, 2, 2)};
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(6, 0.08, 0);
+  T.linear() = Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitZ()).matrix();
+  VerificationConfig c;
+  c.num_threads = 1;
+  const auto one = verify_hypothesis(scan, scan_normals, origins, T, index, map_normals, grid, c);
+  ASSERT_GT(one.supported, 0);
+  ASSERT_LT(one.support, 0.5);
+  for (const int threads : {2, 3, 8}) {
+    c.num_threads = threads;
+    const auto v = verify_hypothesis(scan, scan_normals, origins, T, index, map_normals, grid, c);
+    EXPECT_EQ(v.supported, one.supported);
+    EXPECT_EQ(v.score, one.score);
+    EXPECT_EQ(v.rmse, one.rmse);
+    EXPECT_EQ(v.coverage, one.coverage);
+    EXPECT_EQ(v.residual_sigma, one.residual_sigma);
+  }
+}

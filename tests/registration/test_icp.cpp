@@ -99,6 +99,30 @@ TEST(Icp, RobustKernelToleratesOutliers) {
   EXPECT_LT(dtb, 0.5 * dta);
 }
 
+TEST(Icp, MinStepStopsOnceStepsAreTinyAtTheSamePose) {
+  // Without the RMSE criterion ICP runs until its steps vanish; a step that moves no point
+  // by 1 mm says the pose is settled to well under the 2 cm noise.
+  const test::SyntheticDrift drift(true);
+  const Pair p = make_pair(drift, 30.0, 36.0, offset(3, -2, 1, 40, 5), 11);
+  const PointIndex target(p.target.points);
+  const Eigen::Isometry3d start = p.T_true * offset(0.3, -0.2, 0.1, 3, 1);
+  IcpConfig full;
+  full.relative_rmse = 0;  // only max_iterations ends it
+  IcpConfig stepped = full;
+  stepped.min_step = 1e-3;
+  const IcpResult a = align_icp(p.source.points, target, p.target.normals, start, full);
+  const IcpResult b = align_icp(p.source.points, target, p.target.normals, start, stepped);
+  std::printf("min_step 0: %d iterations; 1 mm: %d\n", a.iterations, b.iterations);
+  EXPECT_TRUE(b.converged);
+  EXPECT_LT(b.iterations, a.iterations);
+  const auto [dt, dr] = pose_error(b.T_target_source, a.T_target_source);
+  EXPECT_LT(dt, 0.005);
+  EXPECT_LT(dr, 0.05);
+  const auto [et, er] = pose_error(b.T_target_source, p.T_true);
+  EXPECT_LT(et, 0.02);
+  EXPECT_LT(er, 0.2);
+}
+
 TEST(Icp, ResultIndependentOfThreadCount) {
   const test::SyntheticDrift drift(true);
   const Pair p = make_pair(drift, 30.0, 36.0, offset(3, -2, 1, 40), 41);
@@ -185,6 +209,11 @@ TEST(Icp, RejectsBadInput) {
   IcpConfig bad;
   bad.max_correspondence_distance = -1;
   EXPECT_THROW(align_icp(tgt, index, normals, I, bad), std::invalid_argument);
+  for (const double step : {-1e-3, std::numeric_limits<double>::quiet_NaN()}) {
+    IcpConfig bad_step;
+    bad_step.min_step = step;
+    EXPECT_THROW(align_icp(tgt, index, normals, I, bad_step), std::invalid_argument);
+  }
   const Points nan = {{0, 0, std::numeric_limits<float>::quiet_NaN()}};
   EXPECT_THROW(align_icp(nan, index, normals, I), std::invalid_argument);
   EXPECT_THROW(PointIndex(Points{}), std::invalid_argument);

@@ -135,6 +135,11 @@ struct LocalizerConfig {
   /// under half the best never came within the verdict's ambiguity ratio once refined.
   int max_fine_hypotheses = 12;
   double fine_score_ratio = 0.5;
+  /// After the best, fine ICP only for candidates that can still decide the verdict: whose
+  /// coarse score reaches the verdict's min_score, or is a rival's share of a fit that does
+  /// (the fine score stays under the coarse one, whose band is wider). A scan of elsewhere
+  /// then refines one candidate a round instead of twelve.
+  bool fine_only_deciders = true;
   /// Ranking after coarse ICP: looser than the final verification, since coarse ICP on
   /// 0.5 m voxels stops a few centimetres to decimetres from the optimum.
   VerificationConfig coarse_verification = [] {
@@ -176,6 +181,9 @@ struct LocalizerConfig {
   /// A best fit refused because its residuals fill the band (a bent map, a changed mine) gets
   /// a second verdict in a band of band_sigmas x its own residuals' core sigma (up to the cap).
   bool widen_band = true;
+  /// Every ICP of a call stops once a step moves the scan by less than this share of the
+  /// call's band (registration::IcpConfig::min_step; 0: only the RMSE criterion).
+  double icp_min_step_band_share = 0.01;
   VerificationConfig verification;
   VerdictConfig verdict;
 };

@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <unordered_map>
+#include <vector>
 
 #include "adit/registration/types.hpp"
 
@@ -34,9 +34,14 @@ class SurfaceCells {
     Eigen::Vector3f normal = Eigen::Vector3f::Zero();
   };
   const Plane* facing(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double min_cos) const;
+  const Plane* find(std::uint64_t key) const;
 
   double voxel_ = 1.0;
-  std::unordered_map<std::uint64_t, Plane> cells_;
+  // Open addressing with linear probing, at most half full: the drift search looks up
+  // millions of cells a query.
+  std::vector<std::uint64_t> keys_;  // kEmpty where no cell
+  std::vector<Plane> planes_;
+  std::uint64_t mask_ = 0;
 };
 
 }  // namespace adit::localize

@@ -20,6 +20,7 @@ struct VerificationConfig {
   double coverage_cell = 2.0;      ///< m, cells of the scan used to measure coverage
   double free_space_weight = 1.0;  ///< score *= (1 - weight * violation), floored at 0
   FreeSpaceConfig free_space;
+  int num_threads = 2;  ///< the result does not depend on it
 };
 
 struct Verification {

@@ -19,6 +19,11 @@ struct IcpConfig {
   double max_correspondence_distance = 0.5;  ///< m; also the inlier distance for RMSE/fitness
   int max_iterations = 30;
   double relative_rmse = 1e-6;  ///< stop when |d rmse| / rmse and |d fitness| fall below this
+  /// > 0: also stop when a step moves no source point by more than this (m): the step's
+  /// translation plus its angle times the source's radius about its frame's origin. Steps far
+  /// below the data's noise change no decision; correspondences that flip keep the RMSE
+  /// criterion from ever being met.
+  double min_step = 0.0;
   RobustKernel kernel = RobustKernel::none;
   double kernel_scale = 0.1;  ///< m, width of the robust kernel
   int num_threads = 1;        ///< result does not depend on it
