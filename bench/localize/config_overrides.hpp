@@ -60,6 +60,8 @@ inline const std::map<std::string, Setter>& config_setters() {
        [](C& c, double v) { c.ransac.max_iterations = static_cast<int>(v); }},
       {"ransac.max_validations",
        [](C& c, double v) { c.ransac.max_validations = static_cast<int>(v); }},
+      {"ransac.preemptive_points",
+       [](C& c, double v) { c.ransac.preemptive_points = static_cast<int>(v); }},
       {"ransac.min_iterations",
        [](C& c, double v) { c.ransac.min_iterations = static_cast<int>(v); }},
       {"ransac.num_hypotheses",

@@ -229,11 +229,12 @@ Verdict LocalizeCall::judge() const {
 // More hypotheses, refined like the first and judged with them.
 void LocalizeCall::consider(const std::vector<registration::Hypothesis>& more,
                             bool from_drift_search) {
-  const double passing = !refined_.empty() && refined_.front().h.score >= cfg_.verdict.min_score
-                             ? refined_.front().h.score
-                             : 0.0;
+  Found found;
+  if (!refined_.empty() && refined_.front().h.score >= cfg_.verdict.min_score)
+    found.passing_best = refined_.front().h.score;
+  for (const auto& x : refined_) found.poses.push_back(x.icp.T_target_source);
   Refinement extra = refine(q_, more, surface_, cfg_,
-                            {[](const char*) {}, [this] { return out_of_time(); }}, passing);
+                            {[](const char*) {}, [this] { return out_of_time(); }}, found);
   drop_tilted(extra.candidates);
   for (auto& x : extra.candidates) x.from_drift_search = from_drift_search;
   merge(refined_, std::move(extra.candidates), q_, surface_, cfg_);

@@ -144,7 +144,7 @@ bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, const Loc
 
 Refinement refine(const PreparedScan& q, const std::vector<registration::Hypothesis>& hypotheses,
                   const MapSurface& map, const LocalizerConfig& cfg, const RefineHooks& hooks,
-                  double passing_best) {
+                  const Found& found) {
   Refinement out;
   const std::vector<Refined> candidates = coarse_candidates(q, hypotheses, map, cfg);
   hooks.stage("icp_coarse");
@@ -157,11 +157,15 @@ Refinement refine(const PreparedScan& q, const std::vector<registration::Hypothe
   // those that can still decide the verdict.
   std::vector<Refined>& refined = out.candidates;
   const double coarse_best = candidates.empty() ? 0.0 : candidates.front().h.score;
-  double passing = passing_best;
+  double passing = found.passing_best;
   for (const auto& c : candidates) {
     if (static_cast<int>(refined.size()) >= cfg.max_fine_hypotheses) break;
     if (c.h.score < cfg.fine_score_ratio * coarse_best) break;
     if (!refined.empty() && !may_decide(c.h.score, passing, cfg)) break;  // nor will the rest
+    if (std::any_of(found.poses.begin(), found.poses.end(), [&](const Eigen::Isometry3d& T) {
+          return same_pose(T, c.icp.T_target_source, cfg);
+        }))
+      continue;
     Refined x;
     x.icp = fine_icp(q, map, c.icp.T_target_source, cfg);
     if (is_duplicate(refined, x.icp.T_target_source, cfg)) continue;

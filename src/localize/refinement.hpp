@@ -45,11 +45,16 @@ struct Refinement {
 /// Hypotheses closer than the config's merge distances are one.
 bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, const LocalizerConfig& c);
 
-/// `passing_best`: the score of the best fit found before that passes the verdict's
-/// min_score (0: none), which candidates here may rival.
+/// What a call has found before a round of refinement.
+struct Found {
+  double passing_best = 0;  ///< the best fit's score if it passes the verdict's min_score
+  std::vector<Eigen::Isometry3d> poses;  ///< every refined candidate's pose
+};
+
+/// Candidates that coarse ICP brings to a pose already `found` are not refined again.
 Refinement refine(const PreparedScan& q, const std::vector<registration::Hypothesis>& hypotheses,
                   const MapSurface& map, const LocalizerConfig& cfg, const RefineHooks& hooks,
-                  double passing_best = 0.0);
+                  const Found& found = {});
 
 /// Verifies every candidate again with cfg's verification (another band), best first.
 void rescore(std::vector<Refined>& candidates, const PreparedScan& q, const MapSurface& map,

@@ -196,20 +196,44 @@ Eigen::Isometry3d refine(const Problem& P, const Eigen::Isometry3d& T0, const Ra
   return T;
 }
 
-void validate(const Points& source, const PointIndex& target, double d, Hypothesis& h) {
+// Fitness and RMSE of h on `source`; true when the subset decided. When h must reach `bar` to
+// matter (the worst kept fitness, 0: anything matters), an evenly spread subset of
+// cfg.preemptive_points decides first: a fitness that falls short of the bar by preemptive_sigmas
+// binomial standard errors there is taken as is, and the rest of the points are not looked at.
+bool validate(const Points& source, const PointIndex& target, const RansacConfig& cfg, double bar,
+              Hypothesis& h) {
   const Eigen::Matrix3f R = h.T_target_source.linear().cast<float>();
   const Eigen::Vector3f t = h.T_target_source.translation().cast<float>();
-  const float df = static_cast<float>(d);
-  std::size_t in = 0;
+  const auto df = static_cast<float>(cfg.validation_distance);
+  const std::size_t n = source.size();
+  const std::size_t m = static_cast<std::size_t>(std::max(0, cfg.preemptive_points));
+  const std::size_t stride = bar > 0 && m > 0 && m < n ? n / m : 1;
+  std::size_t in = 0, seen = 0;
   double sq = 0;
-  for (const auto& p : source) {
-    const Neighbor nb = target.nearest(R * p + t, df);
-    if (!nb.found()) continue;
+  auto visit = [&](std::size_t i) {
+    const Neighbor nb = target.nearest(R * source[i] + t, df);
+    ++seen;
+    if (!nb.found()) return;
     ++in;
     sq += nb.squared_distance;
+  };
+  if (stride > 1) {
+    for (std::size_t i = 0; i < n; i += stride) visit(i);
+    const double f = static_cast<double>(in) / static_cast<double>(seen);
+    const double se = std::sqrt(bar * (1 - bar) / static_cast<double>(seen));
+    if (f + cfg.preemptive_sigmas * se < bar) {
+      h.fitness = f;
+      h.rmse = in > 0 ? std::sqrt(sq / static_cast<double>(in)) : 0.0;
+      return true;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      if (i % stride != 0) visit(i);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) visit(i);
   }
-  h.fitness = static_cast<double>(in) / static_cast<double>(source.size());
+  h.fitness = static_cast<double>(in) / static_cast<double>(n);
   h.rmse = in > 0 ? std::sqrt(sq / static_cast<double>(in)) : 0.0;
+  return false;
 }
 
 bool better(const Hypothesis& a, const Hypothesis& b) {
@@ -256,6 +280,9 @@ void check(const Points& source, const PointIndex& target, const Correspondences
     throw std::invalid_argument("ransac: inlier and validation distances must be positive");
   if (!(cfg.confidence > 0.0 && cfg.confidence < 1.0))
     throw std::invalid_argument("ransac: confidence must be in (0, 1)");
+  if (cfg.preemptive_points < 0 || !(cfg.preemptive_sigmas >= 0) ||
+      !std::isfinite(cfg.preemptive_sigmas))
+    throw std::invalid_argument("ransac: preemptive_points and preemptive_sigmas must be >= 0");
   if (cfg.max_iterations < 1 || cfg.max_validations < 1 || cfg.num_hypotheses < 1)
     throw std::invalid_argument("ransac: max_iterations, max_validations, num_hypotheses >= 1");
   if (!(cfg.distinct_translation >= 0.0) || !(cfg.distinct_rotation_deg >= 0.0))
@@ -367,16 +394,23 @@ RansacResult ransac(const Points& source, const PointIndex& target,
       chosen.push_back(h);
       validated.push_back(c.T);
     }
+    // What a hypothesis must reach to enter a full `kept`: the worst kept one's fitness.
+    const double bar =
+        static_cast<int>(kept.size()) >= config.num_hypotheses && config.preemptive_points > 0
+            ? kept.back().fitness
+            : 0.0;
+    std::vector<char> preempted(chosen.size(), 0);
     detail::parallel_chunks(static_cast<int>(chosen.size()), config.num_threads, [&](int i) {
       Hypothesis& h = chosen[static_cast<std::size_t>(i)];
       h.T_target_source = refine(P, h.T_target_source, config);
       const float d2 = static_cast<float>(config.inlier_distance * config.inlier_distance);
       h.correspondence_inliers = count_inliers(P, h.T_target_source, d2);
       h.inlier_ratio = static_cast<double>(h.correspondence_inliers) / P.n;
-      validate(validation_points, target, config.validation_distance,
-               chosen[static_cast<std::size_t>(i)]);
+      preempted[static_cast<std::size_t>(i)] =
+          validate(validation_points, target, config, bar, chosen[static_cast<std::size_t>(i)]);
     });
     st.validations += static_cast<long long>(chosen.size());
+    st.preempted += std::count(preempted.begin(), preempted.end(), 1);
     for (const auto& h : chosen) insert_distinct(kept, h, config);
     if (!kept.empty())
       needed = std::max<long long>(required_iterations(kept.front().inlier_ratio, k,

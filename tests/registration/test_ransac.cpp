@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -186,6 +187,34 @@ TEST(Ransac, ValidationOnAnEvenSubsetKeepsThePose) {
   EXPECT_NEAR(sub.hypotheses.front().fitness, all.hypotheses.front().fitness, 0.05);
 }
 
+TEST(Ransac, PreemptiveSubsetDropsOnlyHypothesesThatCannotBeKept) {
+  // Few kept and many validations, so that the bar is up early and most candidates are junk.
+  const Synthetic s = make_setup(0.10, 3);
+  const PointIndex target(s.target);
+  RansacConfig c;
+  c.num_hypotheses = 3;
+  c.min_iterations = 40'000;
+  c.candidate_ratio = 0.1;
+  c.preemptive_points = static_cast<int>(s.source.size() / 10);
+  RansacConfig full = c;
+  full.preemptive_points = 0;
+  const RansacResult a = ransac(s.source, target, s.corr, full);
+  const RansacResult b = ransac(s.source, target, s.corr, c);
+  std::printf("validations %lld, preempted %lld of %lld\n", a.stats.validations, b.stats.preempted,
+              b.stats.validations);
+  EXPECT_EQ(a.stats.preempted, 0);
+  EXPECT_GT(b.stats.preempted, b.stats.validations / 4);
+  // What is kept is the same: the same poses with the same full-cloud figures.
+  ASSERT_EQ(a.hypotheses.size(), b.hypotheses.size());
+  for (std::size_t i = 0; i < a.hypotheses.size(); ++i) {
+    EXPECT_TRUE(a.hypotheses[i].T_target_source.isApprox(b.hypotheses[i].T_target_source));
+    EXPECT_EQ(a.hypotheses[i].fitness, b.hypotheses[i].fitness);
+  }
+  const auto [dt, dr] = pose_error(b.hypotheses.front().T_target_source, s.T_true);
+  EXPECT_LT(dt, 0.5);
+  EXPECT_LT(dr, 3.0);
+}
+
 // Baek et al. used Open3D's ransac_n; 3 or 4? At a fixed sample budget and a low inlier
 // ratio, 3-point samples find the pose more often (w^3 >> w^4). The test prints both rates.
 TEST(Ransac, ThreePointSamplesBeatFourAtLowInlierRatio) {
@@ -222,6 +251,12 @@ TEST(Ransac, RejectsBadInputAndHandlesTooFewCorrespondences) {
   EXPECT_THROW(ransac(pts, target, {}, bad), std::invalid_argument);
   bad = {};
   bad.confidence = 1.0;
+  EXPECT_THROW(ransac(pts, target, {}, bad), std::invalid_argument);
+  bad = {};
+  bad.preemptive_points = -1;
+  EXPECT_THROW(ransac(pts, target, {}, bad), std::invalid_argument);
+  bad = {};
+  bad.preemptive_sigmas = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(ransac(pts, target, {}, bad), std::invalid_argument);
   EXPECT_TRUE(ransac(pts, target, {{0, 0, 0.f}, {1, 1, 0.f}}).hypotheses.empty());
   EXPECT_THROW(ransac({}, target, {}), std::invalid_argument);

@@ -49,6 +49,12 @@ struct RansacConfig {
   int max_validations = 1000;  ///< cap on full-cloud validations
   /// Validate on at most this many source points, every (n / cap)-th (0: all of them).
   int max_validation_points = 0;
+  /// Once num_hypotheses are kept, a hypothesis is first validated on this many of those
+  /// points, evenly spread (0: never); falling short of the worst kept fitness by
+  /// preemptive_sigmas binomial standard errors there, it is dropped without the rest. At
+  /// 4 sigmas a hypothesis as good as the worst kept is dropped in 3 of 100 000.
+  int preemptive_points = 300;
+  double preemptive_sigmas = 4.0;
   int min_inliers = 6;  ///< correspondence inliers needed for validation
   /// Validate only hypotheses with at least this share of the best correspondence-inlier
   /// count seen so far.
@@ -76,6 +82,7 @@ struct RansacStats {
   long long rejected_inliers = 0;      ///< too few correspondence inliers
   long long duplicates = 0;            ///< close to an already validated hypothesis
   long long validations = 0;           ///< full-cloud validations run
+  long long preempted = 0;             ///< ... of which stopped on their preemptive subset
 };
 
 struct RansacResult {
