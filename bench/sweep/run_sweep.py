@@ -17,6 +17,8 @@ off otherwise, refused by reason, negatives localized, and the median measured b
       --sensors vlp16,zeb_revo,ipad --lengths 10,20,30 --seeds 4,5 --out P.json
                                    # the presets as the simulator makes them (issue 28's
                                    # "default noise" check); add --set/--pack-arg for a peer
+  bench/sweep/run_sweep.py --sensors ipad --lengths 10 --bends 0 --out T.json   # tablet 10 m
+  bench/sweep/run_sweep.py --excavation 10 --bends 0 --out X.json   # maps older than the mine
   bench/sweep/run_sweep.py --table SUMMARY.json   # a summary's tables as Markdown
 
 Standard library only; cached scenarios are reused when their arguments match.
@@ -33,6 +35,7 @@ import time
 BENCH = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ROOT = os.path.dirname(BENCH)
 PRESETS = ["regular_drift", "intersection", "curved_drift", "irregular_ceiling", "railing_sump"]
+DEFAULT_SENSORS, DEFAULT_LENGTHS = "vlp16,zeb_revo", "20,30"
 
 
 def log(msg):
@@ -43,13 +46,24 @@ def run(cmd):
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
 
+def scenario_tag(a, preset, seed, noise):
+    """Names a scenario; sensors, lengths and excavation only when not the defaults."""
+    tag = f"{preset}_s{seed}_n{noise:g}_k{a.sections}_m{a.sim_map_voxel:g}"
+    if a.excavation > 0:
+        tag += f"_x{a.excavation:g}"
+    if (a.sensors, a.lengths) != (DEFAULT_SENSORS, DEFAULT_LENGTHS):
+        tag += "_" + a.sensors.replace(",", "+") + "_" + a.lengths.replace(",", "+")
+    return tag
+
+
 def simulate(b, a, preset, seed, noise, work):
     """noise 0: each sensor's own; --sim-map-voxel 0: the simulator's default map spacing."""
-    out = os.path.join(work, "scenarios",
-                       f"{preset}_s{seed}_n{noise:g}_k{a.sections}_m{a.sim_map_voxel:g}")
+    out = os.path.join(work, "scenarios", scenario_tag(a, preset, seed, noise))
     args = ["simulate", "--preset", preset, "--seed", str(seed)]
     if noise > 0:
         args += ["--range-noise", str(noise)]
+    if a.excavation > 0:
+        args += ["--excavation", str(a.excavation)]
     if a.sim_map_voxel > 0:
         args += ["--map-voxel", str(a.sim_map_voxel)]
     args += ["--sensors", *a.sensors.split(","), "--lengths", *a.lengths.split(","),
@@ -158,8 +172,11 @@ def main():
     ap.add_argument("--noises", default="0.01,0.02,0.03,0.05")
     ap.add_argument("--spacings", default="0.05,0.1,0.2,0.3")
     ap.add_argument("--bends", default="0,1")
-    ap.add_argument("--sensors", default="vlp16,zeb_revo")
-    ap.add_argument("--lengths", default="20,30")
+    ap.add_argument("--sensors", default=DEFAULT_SENSORS)
+    ap.add_argument("--lengths", default=DEFAULT_LENGTHS)
+    ap.add_argument("--excavation", type=float, default=0,
+                    help="m the mine advanced past every dead end since the mapping run "
+                         "(adit-map simulate --excavation): sections cross the old faces")
     ap.add_argument("--sections", type=int, default=8,
                     help="in-map sections per scenario (0: one per sensor and length)")
     ap.add_argument("--sim-map-voxel", type=float, default=0.05,
@@ -182,7 +199,7 @@ def main():
         for noise in [float(x) for x in a.noises.split(",")]:
             for preset in a.presets.split(","):
                 manifest = simulate(b, a, preset, seed, noise, work)
-                tag = f"{preset}_s{seed}_n{noise:g}_k{a.sections}_m{a.sim_map_voxel:g}"
+                tag = scenario_tag(a, preset, seed, noise)
                 for spacing in [float(x) for x in a.spacings.split(",")]:
                     for bend in [float(x) for x in a.bends.split(",")]:
                         res = cell_run(b, a, manifest, spacing, bend, tag, work)
