@@ -7,7 +7,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 b=${ADIT_BUILD_DIR:-build}
-scripts/build.sh "$b"
+# Only what the demo runs; the test command builds the rest.
+ADIT_TARGETS="adit-map adit-server adit-client" scripts/build.sh "$b"
 
 demo=maps/demo
 map=$b/maps/demo.adm

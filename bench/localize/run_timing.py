@@ -17,8 +17,10 @@ machine slows them alike; the summary gives p50 / p90 per configuration and kind
       --config now=map.adm: --config before=map_before.adm:band_sigmas=0,widen_band=0 \\
       --rounds 2 --out bench/results/localize-timing.json
 
-A configuration is NAME=PACKAGE:SET,SET... (PACKAGE relative to each scenario folder).
-Standard library only.
+A configuration is NAME=PACKAGE:SET,SET... (PACKAGE relative to each scenario folder);
+--binary NAME=PATH runs that configuration with another adit-bench-localize (a snapshot of
+an older commit, for a before / after in one run). Negatives are also summarised per kind of
+drift (the manifest's `drift`). Standard library only.
 """
 import argparse
 import json
@@ -41,6 +43,8 @@ def main():
     ap.add_argument("--config", action="append", required=True, help="NAME=PACKAGE:SET,...")
     ap.add_argument("--rounds", type=int, default=2)
     ap.add_argument("--gravity", action="store_true")
+    ap.add_argument("--binary", action="append", default=[],
+                    help="NAME=PATH: configuration NAME's adit-bench-localize")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
     tool = os.path.join(a.build_dir, "bench", "localize", "adit-bench-localize")
@@ -49,7 +53,9 @@ def main():
         name, _, rest = c.partition("=")
         pkg, _, sets = rest.partition(":")
         configs.append((name, pkg, [s for s in sets.split(",") if s]))
+    binaries = dict(b.partition("=")[::2] for b in a.binary)
     times = {name: {"localized": [], "refused_in_map": [], "negative": []} for name, _, _ in configs}
+    by_drift = {name: {} for name, _, _ in configs}
     outcomes = {name: {"correct": 0, "in_map": 0, "negatives_localized": 0, "negatives": 0}
                 for name, _, _ in configs}
     with tempfile.TemporaryDirectory() as tmp:
@@ -57,7 +63,7 @@ def main():
             for scen in a.scenarios.split(","):
                 for name, pkg, sets in configs:
                     out = os.path.join(tmp, "r.json")
-                    cmd = [tool, "--map", os.path.join(scen, pkg), "--manifest",
+                    cmd = [binaries.get(name, tool), "--map", os.path.join(scen, pkg), "--manifest",
                            os.path.join(scen, "manifest.json"), "--out", out]
                     if a.gravity:
                         cmd.append("--gravity-aligned")
@@ -69,6 +75,8 @@ def main():
                         kind = ("negative" if not s["in_map"]
                                 else "localized" if s["localized"] else "refused_in_map")
                         times[name][kind].append(s["total_ms"])
+                        if kind == "negative":
+                            by_drift[name].setdefault(s.get("drift", "?"), []).append(s["total_ms"])
                         if rnd:
                             continue
                         o = outcomes[name]
@@ -83,7 +91,9 @@ def main():
                "rounds": a.rounds, "gravity_aligned": a.gravity, "configs": {}}
     for name, pkg, sets in configs:
         summary["configs"][name] = {
-            "package": pkg, "set": sets, "outcomes": outcomes[name],
+            "package": pkg, "set": sets, "binary": binaries.get(name, tool),
+            "outcomes": outcomes[name],
+            "negative_p50_by_drift": {k: quantile(v, 0.5) for k, v in sorted(by_drift[name].items())},
             "ms": {k: {"n": len(v), "p50": quantile(v, 0.5), "p90": quantile(v, 0.9),
                        "mean": round(statistics.mean(v), 1) if v else None}
                    for k, v in times[name].items()}}
