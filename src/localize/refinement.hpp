@@ -1,7 +1,8 @@
 #pragma once
 // Coarse hypotheses to verified candidates (private to the Localizer): coarse ICP on each,
 // where those that converge together merge; a cheap score on the coarse cloud; fine ICP and
-// the full verification for the best few; and the slide probe on the best one.
+// the full verification for the best few that can still decide the verdict; and the slide
+// probe on the best one.
 
 #include <functional>
 #include <vector>
