@@ -5,6 +5,7 @@
 
 #include "adit/io/read.hpp"
 #include "adit/io/tum.hpp"
+#include "adit/ms_since.hpp"
 #include "multipart.hpp"
 #include "openapi.hpp"
 #include "problem.hpp"
@@ -17,10 +18,6 @@ namespace {
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 namespace beast = boost::beast;
-
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 json map_extra(const MapEntry* map) {
   if (map == nullptr) return nullptr;

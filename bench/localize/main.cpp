@@ -41,6 +41,7 @@
 #include "adit/localize/localizer_config.hpp"
 #include "adit/localize/verdict.hpp"
 #include "adit/map/package.hpp"
+#include "adit/ms_since.hpp"
 #include "config_overrides.hpp"
 
 namespace fs = std::filesystem;
@@ -66,9 +67,7 @@ struct Options {
 };
 
 using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
+using adit::ms_since;
 
 double peak_rss_mb() {
   rusage u{};

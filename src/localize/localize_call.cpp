@@ -5,16 +5,12 @@
 #include <limits>
 
 #include "adit/localize/grid_pose.hpp"
+#include "adit/ms_since.hpp"
 #include "band.hpp"
 #include "pose_search.hpp"
 
 namespace adit::localize::detail {
 namespace {
-
-double ms_between(std::chrono::steady_clock::time_point a,
-                  std::chrono::steady_clock::time_point b) {
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
 
 double tilt_deg(const Eigen::Isometry3d& T) {
   const double c = std::clamp((T.linear() * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0);

@@ -6,6 +6,8 @@
 #include <set>
 #include <tuple>
 
+#include "adit/ms_since.hpp"
+
 namespace adit::localize::detail {
 namespace {
 
@@ -68,7 +70,7 @@ PreparedScan prepare_scan(const PointCloud& scan, const Trajectory& trajectory,
   auto t = Clock::now();
   auto lap = [&t] {
     const auto now = Clock::now();
-    const double ms = std::chrono::duration<double, std::milli>(now - t).count();
+    const double ms = ms_between(t, now);
     t = now;
     return ms;
   };

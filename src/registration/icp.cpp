@@ -7,18 +7,13 @@
 #include <string>
 
 #include "adit/registration/parallel.hpp"
+#include "adit/registration/skew.hpp"
 
 namespace adit::registration {
 namespace {
 
 constexpr int kChunk = 2048;  // points per reduction chunk (fixed: results independent of threads)
 constexpr std::size_t kMinInliers = 6;
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
 
 double kernel_weight(RobustKernel kernel, double k, double r) {
   const double a = std::abs(r);

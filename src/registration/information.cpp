@@ -6,6 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "adit/registration/skew.hpp"
+
 namespace adit::registration {
 
 std::string_view pose_axis_name(PoseAxis axis) {
@@ -25,16 +27,6 @@ std::string_view pose_axis_name(PoseAxis axis) {
   }
   return "?";
 }
-
-namespace {
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
-}  // namespace
 
 Information make_information(const Matrix6d& H, std::size_t residuals,
                              const Eigen::Vector3d& centroid, const Eigen::Matrix3d& spread,

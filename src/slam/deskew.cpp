@@ -4,16 +4,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "adit/registration/skew.hpp"
+
 namespace adit::slam {
-namespace {
 
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
-}  // namespace
+using registration::skew;
 
 Eigen::Isometry3d twist_exp(const Twist& twist, double dt) {
   const Eigen::Vector3d w = twist.angular * dt;

@@ -7,17 +7,14 @@
 #include <stdexcept>
 #include <thread>
 
+#include "adit/registration/skew.hpp"
+
 namespace adit::slam {
 namespace {
 
 using registration::Matrix6d;
+using registration::skew;
 using registration::Vector6d;
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
 
 struct Accum {
   Matrix6d H = Matrix6d::Zero();
