@@ -4,16 +4,15 @@
 #include <cstdio>
 #include <string>
 
+#include "adit/fixed.hpp"
+
 namespace adit::client {
 namespace {
 
 using nlohmann::json;
 
 std::string fmt(const json& v, int decimals) {
-  if (!v.is_number()) return "n/a";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v.get<double>());
-  return buf;
+  return v.is_number() ? adit::fixed(v.get<double>(), decimals) : "n/a";
 }
 
 std::string str(const json& j, const char* key) {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "adit/fixed.hpp"
 #include "adit/geo/georef.hpp"
 #include "adit/geo/wkt.hpp"
 #include "adit/io/read.hpp"
@@ -37,11 +38,7 @@ struct GeorefOptions {
   double outlier_sigma = 3.0;
 };
 
-std::string fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
+using adit::fixed;
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "adit/fixed.hpp"
 #include "adit/io/read.hpp"
 #include "commands.hpp"
 
@@ -20,11 +21,7 @@ struct InfoOptions {
   bool json = false;
 };
 
-std::string fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
+using adit::fixed;
 
 nlohmann::json describe(const std::string& file, const io::ReadResult& r, double seconds) {
   const Bounds b = bounds(r.cloud);

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "adit/fixed.hpp"
 #include "adit/map/package.hpp"
 #include "commands.hpp"
 
@@ -25,11 +26,7 @@ std::string hex(std::uint32_t v) {
   return buf;
 }
 
-std::string fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
+using adit::fixed;
 
 std::string range(const nlohmann::json& box, int axis) {
   return fixed(box["min"][axis].get<double>(), 3) + " .. " +

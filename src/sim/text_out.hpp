@@ -8,17 +8,14 @@
 #include <string>
 #include <vector>
 
+#include "adit/fixed.hpp"
 #include "adit/io/write.hpp"
 #include "adit/sim/imu.hpp"
 #include "adit/sim/trajectory.hpp"
 
 namespace adit::sim::detail {
 
-inline std::string fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v == 0.0 ? 0.0 : v);
-  return buf;
-}
+using adit::fixed;
 
 inline std::ofstream open_text(const std::filesystem::path& path) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
