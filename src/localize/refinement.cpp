@@ -124,10 +124,10 @@ std::vector<Refined> coarse_candidates(const PreparedScan& q,
     if (is_duplicate(candidates, x.icp.T_target_source, cfg)) continue;
     candidates.push_back(std::move(x));
   }
+  VerificationConfig one_thread = cfg.coarse_verification;  // candidates are the parallel part
+  one_thread.num_threads = 1;
   registration::detail::parallel_chunks(static_cast<int>(candidates.size()), threads, [&](int i) {
     Refined& x = candidates[static_cast<std::size_t>(i)];
-    VerificationConfig one_thread = cfg.coarse_verification;  // candidates are the parallel part
-    one_thread.num_threads = 1;
     x.h.score = verify(q.coarse, q.coarse_normals, q, x, map, one_thread).score;
   });
   std::stable_sort(candidates.begin(), candidates.end(), by_score);
