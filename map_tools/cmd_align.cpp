@@ -18,7 +18,7 @@ struct AlignOptions {
   std::string source, target, reference;
   float voxel = 0.5f, normal_radius = 1.0f, fpfh_radius = 2.5f, icp_voxel = 0.2f,
         icp_normal_radius = 0.5f;
-  int threads = 2;
+  int num_threads = 2;
   bool interior = false;
 };
 
@@ -45,8 +45,8 @@ int run_align(const AlignOptions& o) {
   c.fpfh.radius = o.fpfh_radius;
   c.icp_downsample.voxel_size = o.icp_voxel;
   c.icp_normals.radius = o.icp_normal_radius;
-  c.num_threads = o.threads;
-  c.fpfh.threads = o.threads;
+  c.num_threads = o.num_threads;
+  c.fpfh.num_threads = o.num_threads;
   // Normals face each file's own (0,0,0), where a single scan's sensor sits, unless the
   // clouds are drift maps without a sensor position (--interior).
   registration::Viewpoints views;
@@ -103,7 +103,7 @@ void add_align_command(CLI::App& app) {
   cmd->add_option("--icp-voxel", o->icp_voxel, "ICP voxel, m")->capture_default_str();
   cmd->add_option("--icp-normal-radius", o->icp_normal_radius, "ICP normals radius, m")
       ->capture_default_str();
-  cmd->add_option("--threads", o->threads, "worker threads")->capture_default_str();
+  cmd->add_option("--threads", o->num_threads, "worker threads")->capture_default_str();
   cmd->add_flag("--interior", o->interior,
                 "orient normals toward the drift's interior (clouds without a sensor at the "
                 "file's origin, e.g. maps) instead of toward (0,0,0)");

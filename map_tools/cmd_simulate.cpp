@@ -72,7 +72,7 @@ void add_simulate_command(CLI::App& app) {
                   "the map predates new excavation: every dead-end heading advanced this many "
                   "m since the mapping run; map sections are taken across the old faces")
       ->capture_default_str();
-  cmd->add_option("--threads", cfg->threads, "worker threads")->capture_default_str();
+  cmd->add_option("--threads", cfg->num_threads, "worker threads")->capture_default_str();
   auto no_dust = std::make_shared<bool>(false);
   auto no_movers = std::make_shared<bool>(false);
   cmd->add_flag("--no-dust", *no_dust, "no mist or dust clouds");

@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
       [] { return nlohmann::json::object(); });
   for (int threads : {1, 2}) {
     reg::FpfhConfig config;
-    config.threads = threads;
+    config.num_threads = threads;
     reg::FpfhResult fpfh;
     stage(
         "fpfh_r2.5m_nn100_threads" + std::to_string(threads), repeats,

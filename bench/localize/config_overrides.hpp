@@ -21,12 +21,24 @@ Setter set(T localize::LocalizerConfig::*field) {
   return [field](localize::LocalizerConfig& c, double v) { c.*field = static_cast<T>(v); };
 }
 
+inline registration::RobustKernel kernel_of(const std::string& name, double v) {
+  if (v != 0 && v != 1 && v != 2 && v != 3 && v != 4)
+    throw std::invalid_argument("--set " + name +
+                                ": expected 0 (none), 1 (huber), 2 (cauchy), 3 (tukey) or 4 "
+                                "(geman_mcclure)");
+  return static_cast<registration::RobustKernel>(v);
+}
+
 inline const std::map<std::string, Setter>& config_setters() {
   using C = localize::LocalizerConfig;
   static const std::map<std::string, Setter> setters = {
       {"max_matched_features", set(&C::max_matched_features)},
       {"icp_coarse_iterations", set(&C::icp_coarse_iterations)},
       {"icp_coarse_max_points", set(&C::icp_coarse_max_points)},
+      {"icp_coarse_distance", set(&C::icp_coarse_distance)},
+      {"icp_coarse_kernel",
+       [](C& c, double v) { c.icp_coarse_kernel = kernel_of("icp_coarse_kernel", v); }},
+      {"icp_coarse_kernel_cells", set(&C::icp_coarse_kernel_cells)},
       {"icp_max_points", set(&C::icp_max_points)},
       {"gravity_icp_max_points", set(&C::gravity_icp_max_points)},
       {"gravity_min_iterations", set(&C::gravity_min_iterations)},
@@ -43,17 +55,16 @@ inline const std::map<std::string, Setter>& config_setters() {
          c.slide_probe_m.clear();
          if (v > 0) c.slide_probe_m = {v, 3 * v};
        }},
+      {"turn_probe",  // 0: off; d > 0: probe at d and 2d metres at the scan's radius
+       [](C& c, double v) {
+         c.turn_probe_m.clear();
+         if (v > 0) c.turn_probe_m = {v, 2 * v};
+       }},
       {"elsewhere_share", set(&C::elsewhere_share)},
       {"matching.k", [](C& c, double v) { c.matching.k = static_cast<int>(v); }},
       {"matching.checks", [](C& c, double v) { c.matching.checks = static_cast<int>(v); }},
       {"icp_fine_kernel",
-       [](C& c, double v) {
-         if (v != 0 && v != 1 && v != 2 && v != 3)
-           throw std::invalid_argument(
-               "--set icp_fine_kernel: expected 0 (none), 1 (huber), "
-               "2 (cauchy) or 3 (tukey)");
-         c.icp_fine_kernel = static_cast<registration::RobustKernel>(v);
-       }},
+       [](C& c, double v) { c.icp_fine_kernel = kernel_of("icp_fine_kernel", v); }},
       {"icp_fine_kernel_scale", set(&C::icp_fine_kernel_scale)},
       {"icp.max_iterations", [](C& c, double v) { c.icp.max_iterations = static_cast<int>(v); }},
       {"ransac.max_iterations",

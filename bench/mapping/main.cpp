@@ -26,10 +26,10 @@ int main(int argc, char** argv) {
   const auto t_sim = Clock::now();
   const auto run =
       slam::testing::simulate_run(route.layout, route.path, 5, {.mesh_resolution_m = 0.25});
-  const sim::Trajectory& traj = run->trajectory;
+  const sim::SimTrajectory& traj = run->trajectory;
   const std::vector<double>& times = run->times;
   const std::vector<PointCloud>& frames = run->frames;
-  const std::vector<slam::ImuSample>& imu = run->imu;
+  const std::vector<ImuSample>& imu = run->imu;
   const Trajectory& truth = run->truth;
   const double sim_s = std::chrono::duration<double>(Clock::now() - t_sim).count();
   nlohmann::ordered_json out;

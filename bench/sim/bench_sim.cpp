@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   c.seed = 1;
   c.sections = 20;
   c.raw_frames = "none";
-  c.threads = 2;
+  c.num_threads = 2;
   using clock = std::chrono::steady_clock;
   std::map<std::string, double> stage_seconds;
   std::string stage;
@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
     nlohmann::ordered_json j{{"benchmark", "sim_demo_20_sections"},
                              {"preset", c.preset},
                              {"seed", c.seed},
-                             {"threads", c.threads},
+                             {"threads", c.num_threads},
                              {"hardware_threads", std::thread::hardware_concurrency()},
                              {"sections", s.sections},
                              {"triangles", s.triangles},

@@ -66,7 +66,7 @@ std::vector<DriftAxis> drift_places(const registration::PointIndex& map,
   // the places never depend on the thread count.
   std::vector<std::optional<DriftAxis>> centred(starts.size());
   registration::detail::parallel_chunks(
-      static_cast<int>(starts.size()), config.threads, [&](int i) {
+      static_cast<int>(starts.size()), config.num_threads, [&](int i) {
         centred[static_cast<std::size_t>(i)] =
             centre_of_drift(map, map_normals, starts[static_cast<std::size_t>(i)], config);
       });

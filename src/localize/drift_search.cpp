@@ -161,7 +161,7 @@ std::vector<Eigen::Isometry3d> drift_hypotheses(const DriftQuery& query, const D
   // the thread count).
   std::vector<std::vector<Candidate>> scored(places.size());
   registration::detail::parallel_chunks(
-      static_cast<int>(places.size()), config.threads, [&](int p) {
+      static_cast<int>(places.size()), config.num_threads, [&](int p) {
         const DriftAxis& place = places[static_cast<std::size_t>(p)];
         for (const Eigen::Matrix3d& R : turns(*own, place, gravity_aligned, config.roll_steps)) {
           Candidate c;
@@ -180,11 +180,12 @@ std::vector<Eigen::Isometry3d> drift_hypotheses(const DriftQuery& query, const D
   const Eigen::Vector3d a = anchor.cast<double>();
   all.resize(std::min(all.size(), static_cast<std::size_t>(std::max(0, config.settle_candidates))));
   const Probes ranking = probes(query, config.rank_points);
-  registration::detail::parallel_chunks(static_cast<int>(all.size()), config.threads, [&](int i) {
-    Candidate& c = all[static_cast<std::size_t>(i)];
-    c = settle(c, a, own->axis, probe, map.planes, gravity_aligned, config);
-    c.support = plane_support(c.T, ranking, map.planes, config);
-  });
+  registration::detail::parallel_chunks(
+      static_cast<int>(all.size()), config.num_threads, [&](int i) {
+        Candidate& c = all[static_cast<std::size_t>(i)];
+        c = settle(c, a, own->axis, probe, map.planes, gravity_aligned, config);
+        c.support = plane_support(c.T, ranking, map.planes, config);
+      });
   std::stable_sort(all.begin(), all.end(),
                    [](const Candidate& x, const Candidate& y) { return x.support > y.support; });
   if (query.rival_of) {  // look-alikes only: elsewhere, and about as well supported
@@ -205,16 +206,18 @@ std::vector<Eigen::Isometry3d> drift_hypotheses(const DriftQuery& query, const D
 
   // Each refined in two stages of correspondence distance.
   std::vector<Eigen::Isometry3d> out(best.size());
-  registration::detail::parallel_chunks(static_cast<int>(best.size()), config.threads, [&](int i) {
-    registration::IcpConfig ic;
-    ic.max_iterations = config.refine_iterations;
-    Eigen::Isometry3d& T = out[static_cast<std::size_t>(i)];
-    T = best[static_cast<std::size_t>(i)].T;
-    for (const double d : {config.refine_distance, 0.5 * config.refine_distance}) {
-      ic.max_correspondence_distance = d;
-      T = registration::align_icp(query.icp_points, map.index, map.normals, T, ic).T_target_source;
-    }
-  });
+  registration::detail::parallel_chunks(
+      static_cast<int>(best.size()), config.num_threads, [&](int i) {
+        registration::IcpConfig ic;
+        ic.max_iterations = config.refine_iterations;
+        Eigen::Isometry3d& T = out[static_cast<std::size_t>(i)];
+        T = best[static_cast<std::size_t>(i)].T;
+        for (const double d : {config.refine_distance, 0.5 * config.refine_distance}) {
+          ic.max_correspondence_distance = d;
+          T = registration::align_icp(query.icp_points, map.index, map.normals, T, ic)
+                  .T_target_source;
+        }
+      });
   return out;
 }
 

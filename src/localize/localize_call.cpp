@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "adit/localize/grid_pose.hpp"
+#include "adit/localize/turn_probe.hpp"
 #include "adit/ms_since.hpp"
 #include "band.hpp"
 #include "pose_search.hpp"
@@ -65,6 +66,7 @@ LocalizationResult LocalizeCall::run() {
   if (nothing_fits()) rematch();
   if (nothing_fits() || weak_fit()) search_along_drifts();
   if (verdict_.residuals_wide) widen_band();
+  if (verdict_.localized) probe_turns();
   if (verdict_.localized) meet_look_alikes();
   return answer();
 }
@@ -156,7 +158,7 @@ void LocalizeCall::widen_band() {
 void LocalizeCall::meet_look_alikes() {
   if (!cfg_.look_alikes.enabled || q_.radius <= 0 || out_of_time()) return;
   const Eigen::Isometry3d T = refined_.front().icp.T_target_source;
-  std::vector<registration::Hypothesis> copies;
+  std::vector<registration::RansacCandidate> copies;
   const double radius = std::min(q_.radius, cfg_.look_alikes.radius);
   for (const auto& c : look_alikes(map_.descriptors(), T * q_.middle(), radius, cfg_.matching,
                                    cfg_.ransac, cfg_.look_alikes)) {
@@ -167,6 +169,18 @@ void LocalizeCall::meet_look_alikes() {
   if (copies.empty()) return;
   consider(copies, false);
   stage("look_alike_refine");
+}
+
+// Before a fit is called unique: poses turned off it compete (turn_probe.hpp).
+void LocalizeCall::probe_turns() {
+  if (out_of_time()) return;
+  const auto starts =
+      turn_starts(refined_.front().icp.T_target_source, q_.centroid, q_.radius, cfg_.turn_probe_m);
+  if (starts.empty()) return;
+  probe_near(refined_, starts, q_, surface_, cfg_);
+  drop_tilted(refined_);
+  verdict_ = judge();
+  stage("turn_probe");
 }
 
 LocalizationResult LocalizeCall::answer() {
@@ -223,7 +237,7 @@ Verdict LocalizeCall::judge() const {
 }
 
 // More hypotheses, refined like the first and judged with them.
-void LocalizeCall::consider(const std::vector<registration::Hypothesis>& more,
+void LocalizeCall::consider(const std::vector<registration::RansacCandidate>& more,
                             bool from_drift_search) {
   Found found;
   if (!refined_.empty() && refined_.front().h.score >= cfg_.verdict.min_score)

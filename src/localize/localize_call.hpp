@@ -30,12 +30,13 @@ class LocalizeCall {
   void rematch();               // nothing fits: match harder, sample longer
   void search_along_drifts();   // nothing fits: candidates placed along the map's drifts
   void widen_band();            // the best fit's residuals fill the band: judge in its own
+  void probe_turns();           // about to be localized: poses turned off it compete
   void meet_look_alikes();      // about to be localized: the copies of the place compete
   LocalizationResult answer();  // the best pose in the scan's own frame, grid and trajectory
 
   // What the stages share.
   Verdict judge() const;
-  void consider(const std::vector<registration::Hypothesis>& more, bool from_drift_search);
+  void consider(const std::vector<registration::RansacCandidate>& more, bool from_drift_search);
   void drop_tilted(std::vector<Refined>& candidates) const;
   registration::RansacConfig ransac_config() const;
   bool nothing_fits() const { return verdict_.reason == Reason::no_overlap; }

@@ -51,7 +51,7 @@ Localizer::Impl::Impl(std::shared_ptr<const map::MapPackage> m, const LocalizerC
   drift_planes = SurfaceCells(points, normals, config.drift_search.settle_voxel);
 }
 
-std::vector<registration::Hypothesis> Localizer::Impl::drift_candidates(
+std::vector<registration::RansacCandidate> Localizer::Impl::drift_candidates(
     const detail::PreparedScan& q, const MapRegion& region, bool gravity_aligned,
     const std::optional<Eigen::Isometry3d>& rival_of) const {
   std::vector<DriftAxis> places;
@@ -61,7 +61,7 @@ std::vector<registration::Hypothesis> Localizer::Impl::drift_candidates(
   if (!q.origins.positions.empty()) dq.sensor = q.middle().cast<float>();
   dq.rival_of = rival_of;
   const DriftMap dm{places, map->point_index(), normals, drift_surface, drift_planes};
-  std::vector<registration::Hypothesis> out;
+  std::vector<registration::RansacCandidate> out;
   for (const auto& T : drift_hypotheses(dq, dm, gravity_aligned, config.drift_search)) {
     out.emplace_back();
     out.back().T_target_source = T;

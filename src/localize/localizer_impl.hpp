@@ -33,7 +33,7 @@ struct Localizer::Impl {
 
   /// Candidates from the drift search at the places inside `region`, as coarse hypotheses;
   /// with `rival_of`, only look-alikes of that fit.
-  std::vector<registration::Hypothesis> drift_candidates(
+  std::vector<registration::RansacCandidate> drift_candidates(
       const detail::PreparedScan& q, const MapRegion& region, bool gravity_aligned,
       const std::optional<Eigen::Isometry3d>& rival_of) const;
 

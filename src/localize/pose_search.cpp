@@ -8,12 +8,10 @@ namespace {
 // A look-alike place (a twin drift) may collect too few correspondences to survive beside
 // the best one: a second RANSAC among the matches away from where `T_best` puts the scan,
 // so that a competitor, if there is one, reaches the verdict.
-std::vector<registration::Hypothesis> search_elsewhere(const PreparedScan& q,
-                                                       const registration::PointIndex& map,
-                                                       const registration::Correspondences& matches,
-                                                       const Eigen::Isometry3d& T_best,
-                                                       const registration::RansacConfig& rc,
-                                                       const LocalizerConfig& cfg) {
+std::vector<registration::RansacCandidate> search_elsewhere(
+    const PreparedScan& q, const registration::PointIndex& map,
+    const registration::Correspondences& matches, const Eigen::Isometry3d& T_best,
+    const registration::RansacConfig& rc, const LocalizerConfig& cfg) {
   const Eigen::Vector3d centre = T_best * q.centroid;
   const double r = q.radius + cfg.elsewhere_margin;
   registration::Correspondences elsewhere;
@@ -62,11 +60,10 @@ registration::Correspondences match_features(const registration::FeatureIndex& m
   return m;
 }
 
-std::vector<registration::Hypothesis> search_poses(const PreparedScan& q,
-                                                   const registration::PointIndex& map,
-                                                   const registration::Correspondences& matches,
-                                                   const registration::RansacConfig& with,
-                                                   const LocalizerConfig& cfg) {
+std::vector<registration::RansacCandidate> search_poses(
+    const PreparedScan& q, const registration::PointIndex& map,
+    const registration::Correspondences& matches, const registration::RansacConfig& with,
+    const LocalizerConfig& cfg) {
   auto coarse = registration::ransac(q.coarse, map, matches, with);
   if (cfg.search_elsewhere && !coarse.hypotheses.empty()) {
     const auto more =

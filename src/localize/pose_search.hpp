@@ -25,10 +25,9 @@ registration::Correspondences match_features(const registration::FeatureIndex& m
                                              const registration::MatchConfig& with);
 
 /// RANSAC's distinct hypotheses, and those of the search elsewhere (cfg.search_elsewhere).
-std::vector<registration::Hypothesis> search_poses(const PreparedScan& q,
-                                                   const registration::PointIndex& map,
-                                                   const registration::Correspondences& matches,
-                                                   const registration::RansacConfig& with,
-                                                   const LocalizerConfig& cfg);
+std::vector<registration::RansacCandidate> search_poses(
+    const PreparedScan& q, const registration::PointIndex& map,
+    const registration::Correspondences& matches, const registration::RansacConfig& with,
+    const LocalizerConfig& cfg);
 
 }  // namespace adit::localize::detail

@@ -106,11 +106,13 @@ void full_information(Refined& x, const PreparedScan& q, const MapSurface& map,
 // Coarse ICP on every hypothesis (one per thread, each ICP single-threaded, merged in the
 // hypotheses' order), scored cheaply on the coarse cloud, best first.
 std::vector<Refined> coarse_candidates(const PreparedScan& q,
-                                       const std::vector<registration::Hypothesis>& hypotheses,
+                                       const std::vector<registration::RansacCandidate>& hypotheses,
                                        const MapSurface& map, const LocalizerConfig& cfg) {
   registration::IcpConfig ic = cfg.icp;
   ic.max_correspondence_distance = cfg.icp_coarse_distance;
   ic.max_iterations = cfg.icp_coarse_iterations;
+  ic.kernel = cfg.icp_coarse_kernel;
+  ic.kernel_scale = cfg.icp_coarse_kernel_cells * cfg.coarse.voxel_size;
   const int threads = std::max(1, ic.num_threads);
   ic.num_threads = 1;
   std::vector<Refined> coarse(hypotheses.size());
@@ -134,7 +136,32 @@ std::vector<Refined> coarse_candidates(const PreparedScan& q,
   return candidates;
 }
 
+// Starts near the best fit: a few fine ICP iterations tell whether a start returns to a pose
+// already in `refined` (held there); one that does not is a competitor, refined and verified
+// as one and added.
+void probe_from(const std::vector<Eigen::Isometry3d>& starts, std::vector<Refined>& refined,
+                const PreparedScan& q, const MapSurface& map, const LocalizerConfig& cfg) {
+  registration::IcpConfig probe = fine_icp_config(cfg);
+  probe.max_iterations = cfg.icp_coarse_iterations;
+  for (const auto& T0 : starts) {
+    Refined x;
+    x.icp = registration::align_icp(q.fine_icp, map.index, map.normals, T0, probe);
+    if (is_duplicate(refined, x.icp.T_target_source, cfg)) continue;  // pulled back: held
+    x.icp = fine_icp(q, map, x.icp.T_target_source, cfg);
+    if (is_duplicate(refined, x.icp.T_target_source, cfg)) continue;
+    verify_fine(x, q, map, cfg);
+    refined.push_back(std::move(x));
+  }
+}
+
 }  // namespace
+
+void probe_near(std::vector<Refined>& candidates, const std::vector<Eigen::Isometry3d>& starts,
+                const PreparedScan& q, const MapSurface& map, const LocalizerConfig& cfg) {
+  probe_from(starts, candidates, q, map, cfg);
+  std::stable_sort(candidates.begin(), candidates.end(), by_score);
+  if (!candidates.empty()) full_information(candidates.front(), q, map, cfg);
+}
 
 bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, const LocalizerConfig& c) {
   const double dt = (a.translation() - b.translation()).norm();
@@ -142,7 +169,8 @@ bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, const Loc
   return dt < c.merge_translation && dr < c.merge_rotation_deg;
 }
 
-Refinement refine(const PreparedScan& q, const std::vector<registration::Hypothesis>& hypotheses,
+Refinement refine(const PreparedScan& q,
+                  const std::vector<registration::RansacCandidate>& hypotheses,
                   const MapSurface& map, const LocalizerConfig& cfg, const RefineHooks& hooks,
                   const Found& found) {
   Refinement out;
@@ -181,22 +209,9 @@ Refinement refine(const PreparedScan& q, const std::vector<registration::Hypothe
   // A best fit weak along the drift may have a slid competitor no hypothesis proposed (its
   // ICP counts as verification).
   if (!refined.empty() && !hooks.out_of_time()) {
-    const registration::IcpConfig ic = fine_icp_config(cfg);
     const auto starts = slide_starts(refined.front().icp.T_target_source,
                                      refined.front().icp.information, cfg.slide_probe_m);
-    registration::IcpConfig probe = ic;  // across the drift only: a few iterations settle it
-    probe.max_iterations = cfg.icp_coarse_iterations;
-    for (const auto& T0 : starts) {
-      Refined x;
-      x.icp = registration::align_icp(q.fine_icp, map.index, map.normals, T0, probe);
-      if (is_duplicate(refined, x.icp.T_target_source, cfg)) continue;  // pulled back: held
-      x.icp = fine_icp(q, map, x.icp.T_target_source, cfg);  // a competitor: refined as one
-      if (is_duplicate(refined, x.icp.T_target_source, cfg)) continue;
-      verify_fine(x, q, map, cfg);
-      refined.push_back(std::move(x));
-    }
-    std::stable_sort(refined.begin(), refined.end(), by_score);
-    full_information(refined.front(), q, map, cfg);
+    probe_near(refined, starts, q, map, cfg);
   }
   hooks.stage("verification");
   return out;

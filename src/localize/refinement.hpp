@@ -53,9 +53,15 @@ struct Found {
 };
 
 /// Candidates that coarse ICP brings to a pose already `found` are not refined again.
-Refinement refine(const PreparedScan& q, const std::vector<registration::Hypothesis>& hypotheses,
+Refinement refine(const PreparedScan& q,
+                  const std::vector<registration::RansacCandidate>& hypotheses,
                   const MapSurface& map, const LocalizerConfig& cfg, const RefineHooks& hooks,
                   const Found& found = {});
+
+/// Starts near the best of `candidates` (best first): each that fine ICP does not pull back to
+/// a candidate's pose becomes one, best first again.
+void probe_near(std::vector<Refined>& candidates, const std::vector<Eigen::Isometry3d>& starts,
+                const PreparedScan& q, const MapSurface& map, const LocalizerConfig& cfg);
 
 /// Verifies every candidate again with cfg's verification (another band), best first.
 void rescore(std::vector<Refined>& candidates, const PreparedScan& q, const MapSurface& map,

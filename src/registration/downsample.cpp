@@ -75,7 +75,7 @@ struct Entry {
 }  // namespace
 
 std::vector<int> non_isolated_indices(const Points& points, const IsolatedPointConfig& config) {
-  if (!(config.radius > 0.f) || config.min_neighbors < 0 || config.threads < 1) {
+  if (!(config.radius > 0.f) || config.min_neighbors < 0 || config.num_threads < 1) {
     throw std::invalid_argument(
         "isolated-point removal: radius must be > 0, min_neighbors >= 0, threads >= 1");
   }
@@ -142,7 +142,7 @@ std::vector<int> non_isolated_indices(const Points& points, const IsolatedPointC
     return count;
   };
   const int chunks = static_cast<int>((sorted.size() + kIsolatedChunk - 1) / kIsolatedChunk);
-  detail::parallel_chunks(chunks, config.threads, [&](int chunk) {
+  detail::parallel_chunks(chunks, config.num_threads, [&](int chunk) {
     const std::size_t begin = static_cast<std::size_t>(chunk) * kIsolatedChunk;
     const std::size_t end = std::min(sorted.size(), begin + kIsolatedChunk);
     for (std::size_t k = begin; k < end; ++k)

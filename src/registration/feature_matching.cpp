@@ -261,7 +261,7 @@ Correspondences FeatureIndex::match(const Features& source,
   }
   const bool use_ratio = config.ratio > 0.f;
   const int k_search = use_ratio ? std::max(config.k, 2) : config.k;
-  const FeatureNeighbors forward = knn(queries, k_search, config.checks, config.threads);
+  const FeatureNeighbors forward = knn(queries, k_search, config.checks, config.num_threads);
 
   // Mutual check: the k nearest (valid) source features of every target that was found.
   std::vector<int> target_slot(impl_->row_of.size(), -1);
@@ -283,7 +283,7 @@ Correspondences FeatureIndex::match(const Features& source,
           impl_->data.col(impl_->row_of[static_cast<std::size_t>(targets[i])]);
     }
     const FeatureIndex reverse(queries, {}, impl_->config);
-    backward = reverse.knn(target_features, config.k, config.checks, config.threads);
+    backward = reverse.knn(target_features, config.k, config.checks, config.num_threads);
   }
 
   Correspondences out;

@@ -76,7 +76,7 @@ void validate(const Points& points, const Normals& normals, const FpfhConfig& co
     throw std::invalid_argument("compute_fpfh: " + std::to_string(points.size()) + " points but " +
                                 std::to_string(normals.size()) + " normals");
   }
-  if (!(config.radius > 0.f) || config.max_neighbors < 2 || config.threads < 1) {
+  if (!(config.radius > 0.f) || config.max_neighbors < 2 || config.num_threads < 1) {
     throw std::invalid_argument("compute_fpfh: need radius > 0, max_neighbors >= 2, threads >= 1");
   }
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -121,7 +121,7 @@ FpfhResult compute_fpfh(const Points& points, const Normals& normals, const Fpfh
   };
 
   std::vector<Histogram> spfhs(p.size());
-  detail::parallel_chunks(chunks, config.threads, [&](int c) {
+  detail::parallel_chunks(chunks, config.num_threads, [&](int c) {
     std::vector<Neighbor> nbs;
     for (int i = c * kChunk; i < std::min(count, (c + 1) * kChunk); ++i) {
       std::vector<Neighbor>& list = cache ? cached[static_cast<std::size_t>(i)] : nbs;
@@ -129,7 +129,7 @@ FpfhResult compute_fpfh(const Points& points, const Normals& normals, const Fpfh
       spfhs[static_cast<std::size_t>(i)] = spfh(p, n, i, list);
     }
   });
-  detail::parallel_chunks(chunks, config.threads, [&](int c) {
+  detail::parallel_chunks(chunks, config.num_threads, [&](int c) {
     std::vector<Neighbor> nbs;
     for (int i = c * kChunk; i < std::min(count, (c + 1) * kChunk); ++i) {
       if (!cache) neighbors(i, nbs);

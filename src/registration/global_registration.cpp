@@ -83,7 +83,7 @@ PreparedCloud prepare_cloud(const Points& points, const Viewpoints& viewpoints,
 
   t0 = Clock::now();
   FpfhConfig fc = config.fpfh;
-  fc.threads = std::max(fc.threads, config.num_threads);
+  fc.num_threads = std::max(fc.num_threads, config.num_threads);
   out.fpfh = compute_fpfh(out.feature_points, out.feature_normals, fc);
   out.times.fpfh = seconds_since(t0);
 
@@ -107,7 +107,7 @@ GlobalRegistrationResult register_prepared(const PreparedCloud& source, const Pr
 
   auto t0 = Clock::now();
   MatchConfig mc = config.match;
-  mc.threads = std::max(mc.threads, config.num_threads);
+  mc.num_threads = std::max(mc.num_threads, config.num_threads);
   const Correspondences corr =
       target.feature_index->match(source.fpfh.features, source.fpfh.valid, mc);
   out.correspondences = corr.size();

@@ -15,40 +15,14 @@ namespace {
 constexpr int kChunk = 2048;  // points per reduction chunk (fixed: results independent of threads)
 constexpr std::size_t kMinInliers = 6;
 
-double kernel_weight(RobustKernel kernel, double k, double r) {
-  const double a = std::abs(r);
-  switch (kernel) {
-    case RobustKernel::none:
-      return 1.0;
-    case RobustKernel::huber:
-      return a <= k ? 1.0 : k / a;
-    case RobustKernel::cauchy:
-      return 1.0 / (1.0 + (r / k) * (r / k));
-    case RobustKernel::tukey: {
-      if (a >= k) return 0.0;
-      const double u = 1.0 - (r / k) * (r / k);
-      return u * u;
-    }
-  }
-  return 1.0;
-}
-
+// A step's sums (point-to-point steps and information share PlaneSums' H, g and info), and
+// the squared Euclidean nearest-neighbour distances of the inliers.
 struct Accum {
-  Matrix6d H = Matrix6d::Zero();  // weighted, for the step
-  Vector6d g = Vector6d::Zero();
-  Matrix6d info = Matrix6d::Zero();  // unweighted point-to-plane (or point-to-point) J^T J
-  double sq = 0.0;                   // sum of squared Euclidean NN distances of inliers
-  Eigen::Vector3d sum_rp = Eigen::Vector3d::Zero();    // sum of R p over inliers
-  Eigen::Matrix3d sum_rprp = Eigen::Matrix3d::Zero();  // sum of (R p)(R p)^T
-  std::size_t n = 0;
+  PlaneSums s;
+  double sq = 0.0;
   void add(const Accum& o) {
-    H += o.H;
-    g += o.g;
-    info += o.info;
+    s += o.s;
     sq += o.sq;
-    sum_rp += o.sum_rp;
-    sum_rprp += o.sum_rprp;
-    n += o.n;
   }
 };
 
@@ -74,30 +48,22 @@ Accum evaluate(const Points& source, const PointIndex& target, const Normals& no
       const Eigen::Vector3d q = target.points()[static_cast<std::size_t>(nb.index)].cast<double>();
       const Eigen::Vector3d d = p - q;
       acc.sq += d.squaredNorm();
-      acc.sum_rp += rp;
-      acc.sum_rprp.noalias() += rp * rp.transpose();
-      ++acc.n;
       if (have_normals) {
         const Eigen::Vector3d nq = normals[static_cast<std::size_t>(nb.index)].cast<double>();
-        Vector6d J;
-        J << nq, rp.cross(nq);
-        acc.info.noalias() += J * J.transpose();
-        if (plane) {
-          const double r = nq.dot(d);
-          const double w = kernel_weight(cfg.kernel, cfg.kernel_scale, r);
-          acc.H.noalias() += w * J * J.transpose();
-          acc.g.noalias() += w * r * J;
-        }
+        const double r = nq.dot(d);
+        acc.s.add(rp, nq, r, plane ? kernel_weight(cfg.kernel, cfg.kernel_scale, r) : 0.0);
+      } else {
+        acc.s.add_point(rp);
       }
       if (!plane || !have_normals) {
         Eigen::Matrix<double, 3, 6> J;
         J << Eigen::Matrix3d::Identity(), -skew(rp);
         const Matrix6d JtJ = J.transpose() * J;
-        if (!have_normals) acc.info += JtJ;
+        if (!have_normals) acc.s.info += JtJ;
         if (!plane) {
           const double w = kernel_weight(cfg.kernel, cfg.kernel_scale, d.norm());
-          acc.H += w * JtJ;
-          acc.g.noalias() += w * J.transpose() * d;
+          acc.s.H += w * JtJ;
+          acc.s.g.noalias() += w * J.transpose() * d;
         }
       }
     }
@@ -110,17 +76,17 @@ Accum evaluate(const Points& source, const PointIndex& target, const Normals& no
 // The tilt prior's two residuals, the x and y of a = R e_z, with their Jacobians in the
 // left perturbation (d a = w x a), weighed by (rms / tilt_sigma)^2.
 void add_tilt_prior(Accum& acc, const Eigen::Matrix3d& R, const IcpConfig& cfg) {
-  if (!(cfg.tilt_sigma > 0.0) || acc.n == 0) return;
+  if (!(cfg.tilt_sigma > 0.0) || acc.s.n == 0) return;
   const Eigen::Vector3d a = R.col(2);
-  const double rms = std::max(std::sqrt(acc.sq / static_cast<double>(acc.n)), 0.01);
+  const double rms = std::max(std::sqrt(acc.sq / static_cast<double>(acc.s.n)), 0.01);
   const double lambda = (rms / cfg.tilt_sigma) * (rms / cfg.tilt_sigma);
   Vector6d jx, jy;
   jx << 0, 0, 0, 0, a.z(), -a.y();
   jy << 0, 0, 0, -a.z(), 0, a.x();
   const Matrix6d JtJ = jx * jx.transpose() + jy * jy.transpose();
-  acc.H.noalias() += lambda * JtJ;
-  acc.g.noalias() += lambda * (a.x() * jx + a.y() * jy);
-  acc.info.noalias() += lambda * JtJ;
+  acc.s.H.noalias() += lambda * JtJ;
+  acc.s.g.noalias() += lambda * (a.x() * jx + a.y() * jy);
+  acc.s.info.noalias() += lambda * JtJ;
 }
 
 void validate(const Points& source, const PointIndex& target, const Normals& normals,
@@ -149,16 +115,10 @@ void validate(const Points& source, const PointIndex& target, const Normals& nor
 }
 
 void fill(IcpResult& out, const Accum& a, std::size_t source_size, const IcpConfig& cfg) {
-  out.num_inliers = a.n;
-  out.fitness = static_cast<double>(a.n) / static_cast<double>(source_size);
-  out.inlier_rmse = a.n > 0 ? std::sqrt(a.sq / static_cast<double>(a.n)) : 0.0;
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
-  if (a.n > 0) {
-    c = a.sum_rp / static_cast<double>(a.n);
-    spread = a.sum_rprp / static_cast<double>(a.n) - c * c.transpose();
-  }
-  out.information = make_information(a.info, a.n, c, spread, cfg.information);
+  out.num_inliers = a.s.n;
+  out.fitness = static_cast<double>(a.s.n) / static_cast<double>(source_size);
+  out.inlier_rmse = a.s.n > 0 ? std::sqrt(a.sq / static_cast<double>(a.s.n)) : 0.0;
+  out.information = a.s.information(cfg.information);
 }
 
 // The largest distance of a source point from the source frame's origin (m), about which
@@ -179,11 +139,11 @@ IcpResult align_icp(const Points& source, const PointIndex& target, const Normal
   Accum cur = evaluate(source, target, target_normals, T, config);
   add_tilt_prior(cur, T.linear(), config);
   const double radius = config.min_step > 0 ? radius_about_origin(source) : 0.0;
-  for (int it = 0; it < config.max_iterations && cur.n >= kMinInliers; ++it) {
+  for (int it = 0; it < config.max_iterations && cur.s.n >= kMinInliers; ++it) {
     // A tiny Levenberg term keeps steps bounded along unconstrained directions (a drift's axis).
-    Matrix6d H = cur.H;
+    Matrix6d H = cur.s.H;
     H.diagonal().array() += 1e-9 * std::max(H.trace(), 1e-12);
-    const Vector6d delta = -H.ldlt().solve(cur.g);
+    const Vector6d delta = -H.ldlt().solve(cur.s.g);
     if (!delta.allFinite()) break;
     const Eigen::Vector3d w = delta.tail<3>();
     const double angle = w.norm();
@@ -193,14 +153,14 @@ IcpResult align_icp(const Points& source, const PointIndex& target, const Normal
     next.linear() = dR * T.linear();
     next.translation() = T.translation() + delta.head<3>();
     Accum nxt = evaluate(source, target, target_normals, next, config);
-    if (nxt.n < kMinInliers) break;
+    if (nxt.s.n < kMinInliers) break;
     add_tilt_prior(nxt, next.linear(), config);
     T = next;
     ++out.iterations;
-    const double rmse0 = std::sqrt(cur.sq / static_cast<double>(cur.n));
-    const double rmse1 = std::sqrt(nxt.sq / static_cast<double>(nxt.n));
+    const double rmse0 = std::sqrt(cur.sq / static_cast<double>(cur.s.n));
+    const double rmse1 = std::sqrt(nxt.sq / static_cast<double>(nxt.s.n));
     const double d_rmse = std::abs(rmse1 - rmse0) / std::max(rmse0, 1e-12);
-    const double d_fit = std::abs(static_cast<double>(nxt.n) - static_cast<double>(cur.n)) /
+    const double d_fit = std::abs(static_cast<double>(nxt.s.n) - static_cast<double>(cur.s.n)) /
                          static_cast<double>(source.size());
     cur = std::move(nxt);
     const double moved = delta.head<3>().norm() + angle * radius;

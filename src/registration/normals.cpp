@@ -42,7 +42,7 @@ Eigen::Vector3f facing(const Eigen::Vector3f& n, const Eigen::Vector3f& p,
 
 NormalEstimate estimate_normals(const Points& points, const NormalConfig& config) {
   if (!(config.radius > 0.f) || config.max_neighbors < 3 || config.min_neighbors < 3 ||
-      config.min_neighbors > config.max_neighbors || config.threads < 1) {
+      config.min_neighbors > config.max_neighbors || config.num_threads < 1) {
     throw std::invalid_argument(
         "estimate_normals: need radius > 0, 3 <= min_neighbors <= max_neighbors, threads >= 1");
   }
@@ -55,7 +55,7 @@ NormalEstimate estimate_normals(const Points& points, const NormalConfig& config
 
   const PointIndex index(points);
   const int n = static_cast<int>(points.size());
-  detail::parallel_chunks((n + kChunk - 1) / kChunk, config.threads, [&](int chunk) {
+  detail::parallel_chunks((n + kChunk - 1) / kChunk, config.num_threads, [&](int chunk) {
     std::vector<Neighbor> neighbors;
     for (int i = chunk * kChunk; i < std::min(n, (chunk + 1) * kChunk); ++i) {
       index.radius(points[i], config.radius, neighbors, config.max_neighbors);

@@ -201,7 +201,7 @@ Eigen::Isometry3d refine(const Problem& P, const Eigen::Isometry3d& T0, const Ra
 // cfg.preemptive_points decides first: a fitness that falls short of the bar by preemptive_sigmas
 // binomial standard errors there is taken as is, and the rest of the points are not looked at.
 bool validate(const Points& source, const PointIndex& target, const RansacConfig& cfg, double bar,
-              Hypothesis& h) {
+              RansacCandidate& h) {
   const Eigen::Matrix3f R = h.T_target_source.linear().cast<float>();
   const Eigen::Vector3f t = h.T_target_source.translation().cast<float>();
   const auto df = static_cast<float>(cfg.validation_distance);
@@ -236,14 +236,15 @@ bool validate(const Points& source, const PointIndex& target, const RansacConfig
   return false;
 }
 
-bool better(const Hypothesis& a, const Hypothesis& b) {
+bool better(const RansacCandidate& a, const RansacCandidate& b) {
   if (a.fitness != b.fitness) return a.fitness > b.fitness;
   if (a.rmse != b.rmse) return a.rmse < b.rmse;
   return a.correspondence_inliers > b.correspondence_inliers;
 }
 
 // Keeps `kept` sorted best first and pairwise distinct, at most K long.
-void insert_distinct(std::vector<Hypothesis>& kept, const Hypothesis& h, const RansacConfig& cfg) {
+void insert_distinct(std::vector<RansacCandidate>& kept, const RansacCandidate& h,
+                     const RansacConfig& cfg) {
   for (auto& k : kept) {
     if (!distinct(k.T_target_source, h.T_target_source, cfg)) {
       if (better(h, k)) k = h;
@@ -336,7 +337,7 @@ RansacResult ransac(const Points& source, const PointIndex& target,
 
   const Points validation_points = evenly_spaced(source, config.max_validation_points);
 
-  std::vector<Hypothesis> kept;
+  std::vector<RansacCandidate> kept;
   std::vector<Eigen::Isometry3d> validated;
   int best_inliers = 0;
   long long needed = config.max_iterations;
@@ -374,7 +375,7 @@ RansacResult ransac(const Points& source, const PointIndex& target,
     // Select (sequentially, cheaply), then validate the selection in parallel.
     const int round_threshold = std::max(
         config.min_inliers, static_cast<int>(std::ceil(config.candidate_ratio * best_inliers)));
-    std::vector<Hypothesis> chosen;
+    std::vector<RansacCandidate> chosen;
     for (const auto& c : cands) {
       if (c.inliers < round_threshold) {
         ++st.rejected_inliers;
@@ -387,7 +388,7 @@ RansacResult ransac(const Points& source, const PointIndex& target,
         continue;
       }
       if (st.validations + static_cast<long long>(chosen.size()) >= config.max_validations) break;
-      Hypothesis h;
+      RansacCandidate h;
       h.T_target_source = c.T;
       h.correspondence_inliers = c.inliers;
       h.inlier_ratio = static_cast<double>(c.inliers) / P.n;
@@ -401,7 +402,7 @@ RansacResult ransac(const Points& source, const PointIndex& target,
             : 0.0;
     std::vector<char> preempted(chosen.size(), 0);
     detail::parallel_chunks(static_cast<int>(chosen.size()), config.num_threads, [&](int i) {
-      Hypothesis& h = chosen[static_cast<std::size_t>(i)];
+      RansacCandidate& h = chosen[static_cast<std::size_t>(i)];
       h.T_target_source = refine(P, h.T_target_source, config);
       const float d2 = static_cast<float>(config.inlier_distance * config.inlier_distance);
       h.correspondence_inliers = count_inliers(P, h.T_target_source, d2);

@@ -8,7 +8,7 @@
 
 namespace adit::sim {
 
-ImuStream simulate_imu(const Trajectory& trajectory, const ImuConfig& c, bool noisy,
+ImuStream simulate_imu(const SimTrajectory& trajectory, const ImuConfig& c, bool noisy,
                        std::uint64_t seed) {
   const auto& s = trajectory.samples();
   if (s.size() < 3) throw std::invalid_argument("simulate_imu: the trajectory needs 3 samples");

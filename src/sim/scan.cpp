@@ -8,7 +8,7 @@
 
 namespace adit::sim {
 
-std::vector<double> frame_times(const SensorSpec& spec, const Trajectory& trajectory) {
+std::vector<double> frame_times(const SensorSpec& spec, const SimTrajectory& trajectory) {
   std::vector<double> out;
   if (trajectory.empty()) return out;
   const double period = 1.0 / spec.frame_rate_hz;
@@ -22,8 +22,9 @@ std::vector<double> frame_times(const SensorSpec& spec, const Trajectory& trajec
   return out;
 }
 
-PointCloud simulate_frame(const World& world, const SensorSpec& spec, const Trajectory& trajectory,
-                          double frame_start_s, const FrameEffects& fx, std::uint64_t seed) {
+PointCloud simulate_frame(const World& world, const SensorSpec& spec,
+                          const SimTrajectory& trajectory, double frame_start_s,
+                          const FrameEffects& fx, std::uint64_t seed) {
   if (!world.caster || !world.mesh)
     throw std::invalid_argument("simulate_frame: the world has no mesh");
   const double inf = std::numeric_limits<double>::infinity();

@@ -88,12 +88,12 @@ Eigen::Isometry3d Pose::isometry() const {
   return T;
 }
 
-Trajectory::Trajectory(std::vector<Pose> samples, double rate_hz)
+SimTrajectory::SimTrajectory(std::vector<Pose> samples, double rate_hz)
     : samples_(std::move(samples)), rate_hz_(rate_hz) {
-  if (samples_.empty()) throw std::invalid_argument("Trajectory: no samples");
+  if (samples_.empty()) throw std::invalid_argument("SimTrajectory: no samples");
 }
 
-Pose Trajectory::at(double t) const {
+Pose SimTrajectory::at(double t) const {
   const double x = std::clamp((t - start()) * rate_hz_, 0.0, double(samples_.size() - 1));
   const std::size_t i = std::min(static_cast<std::size_t>(x), samples_.size() - 1);
   if (i + 1 >= samples_.size()) return samples_.back();
@@ -107,15 +107,15 @@ Pose Trajectory::at(double t) const {
   return p;
 }
 
-double Trajectory::length() const {
+double SimTrajectory::length() const {
   double s = 0;
   for (std::size_t i = 1; i < samples_.size(); ++i)
     s += (samples_[i].position - samples_[i - 1].position).norm();
   return s;
 }
 
-Trajectory make_trajectory(const std::vector<std::vector<Eigen::Vector3d>>& legs,
-                           const MotionConfig& m, double start_time, std::uint64_t seed) {
+SimTrajectory make_trajectory(const std::vector<std::vector<Eigen::Vector3d>>& legs,
+                              const MotionConfig& m, double start_time, std::uint64_t seed) {
   if (legs.empty()) throw std::invalid_argument("make_trajectory: no legs");
   if (!(m.speed_mps > 0 && m.accel_mps2 > 0 && m.rate_hz > 0 && m.turn_rate_dps > 0))
     throw std::invalid_argument(
@@ -221,7 +221,7 @@ Trajectory make_trajectory(const std::vector<std::vector<Eigen::Vector3d>>& legs
                     Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX());
     p.orientation.normalize();
   }
-  return Trajectory(std::move(samples), m.rate_hz);
+  return SimTrajectory(std::move(samples), m.rate_hz);
 }
 
 }  // namespace adit::sim

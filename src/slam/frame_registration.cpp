@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "adit/registration/point_to_plane.hpp"
 #include "adit/registration/skew.hpp"
 
 namespace adit::slam {
@@ -16,39 +17,20 @@ using registration::Matrix6d;
 using registration::skew;
 using registration::Vector6d;
 
-struct Accum {
-  Matrix6d H = Matrix6d::Zero();
-  Vector6d g = Vector6d::Zero();
-  Matrix6d info = Matrix6d::Zero();
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d sq = Eigen::Matrix3d::Zero();
-  double r2 = 0;
-  std::size_t n = 0;
-};
+using Accum = registration::PlaneSums;
 
 void evaluate_range(const std::vector<Eigen::Vector3d>& src, std::size_t begin, std::size_t end,
                     const LocalMap& map, const Eigen::Isometry3d& T, double max_d, double kernel,
                     Accum& a) {
   const Eigen::Matrix3d R = T.linear();
-  const double k2 = kernel * kernel;
   for (std::size_t i = begin; i < end; ++i) {
     const Eigen::Vector3d rp = R * src[i];
     const Eigen::Vector3d p = rp + T.translation();
     const MapMatch m = map.nearest(p, max_d);
     if (!m.found || m.normal.isZero()) continue;
     const double r = m.normal.dot(p - m.point);
-    Vector6d J;
-    J << m.normal, rp.cross(m.normal);
-    // Geman-McClure weight.
-    const double den = k2 + r * r;
-    const double w = k2 * k2 / (den * den);
-    a.H.noalias() += w * J * J.transpose();
-    a.g.noalias() += w * r * J;
-    a.info.noalias() += J * J.transpose();
-    a.sum += rp;
-    a.sq.noalias() += rp * rp.transpose();
-    a.r2 += r * r;
-    ++a.n;
+    a.add(rp, m.normal, r,
+          registration::kernel_weight(registration::RobustKernel::geman_mcclure, kernel, r));
   }
 }
 
@@ -65,24 +47,8 @@ Accum evaluate(const std::vector<Eigen::Vector3d>& src, const LocalMap& map,
     evaluate_range(src, 0, half, map, T, max_d, kernel, a);
     evaluate_range(src, half, src.size(), map, T, max_d, kernel, b);
   }
-  a.H += b.H;
-  a.g += b.g;
-  a.info += b.info;
-  a.sum += b.sum;
-  a.sq += b.sq;
-  a.r2 += b.r2;
-  a.n += b.n;
+  a += b;
   return a;
-}
-
-registration::Information info_of(const Accum& a, const registration::InformationConfig& cfg) {
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
-  if (a.n > 0) {
-    c = a.sum / static_cast<double>(a.n);
-    spread = a.sq / static_cast<double>(a.n) - c * c.transpose();
-  }
-  return registration::make_information(a.info, a.n, c, spread, cfg);
 }
 
 // y = (M S)^-1 delta: normalised coordinates of a raw pose change (see information.hpp).
@@ -152,7 +118,7 @@ FrameRegistration register_frame(const std::vector<Eigen::Vector3d>& source, con
   Eigen::Isometry3d T = T_pred;
   const double kernel = config.kernel_ratio * max_distance;
   Accum cur = evaluate(source, map, T, max_distance, kernel, config.num_threads);
-  out.information_at_prediction = info_of(cur, config.information);
+  out.information_at_prediction = cur.information(config.information);
   Eigen::Matrix<double, Eigen::Dynamic, 6> P(0, 6);
   if (config.hold_weak_directions && cur.n >= 6) {
     out.held = out.information_at_prediction.weak_directions;
@@ -181,8 +147,8 @@ FrameRegistration register_frame(const std::vector<Eigen::Vector3d>& source, con
   }
   out.T_odom_sensor = T;
   out.inliers = cur.n;
-  out.rmse = cur.n > 0 ? std::sqrt(cur.r2 / static_cast<double>(cur.n)) : 0.0;
-  out.information = info_of(cur, config.information);
+  out.rmse = cur.n > 0 ? std::sqrt(cur.sum_r2 / static_cast<double>(cur.n)) : 0.0;
+  out.information = cur.information(config.information);
   return out;
 }
 

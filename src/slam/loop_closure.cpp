@@ -98,7 +98,7 @@ LoopResult refine_loop(const registration::Points& target, const registration::P
   for (double d : c.icp_distances_m) {
     registration::IcpConfig ic;
     ic.max_correspondence_distance = d;
-    ic.num_threads = c.threads;
+    ic.num_threads = c.num_threads;
     ic.kernel = registration::RobustKernel::huber;
     ic.kernel_scale = 0.5 * d;
     icp = registration::align_icp(source, index, tn, T_cur, ic);

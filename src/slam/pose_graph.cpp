@@ -52,7 +52,7 @@ PoseGraphResult optimize_pose_graph(const std::vector<Eigen::Isometry3d>& initia
   };
   if (!(config.loop_loss_scale > 0) || !(config.floor_distance_sigma_m > 0) ||
       !(config.floor_normal_sigma_rad > 0) || !(config.gravity_sigma_rad > 0) ||
-      !(config.anchor_sigma_m > 0) || config.max_iterations < 1 || config.threads < 1)
+      !(config.anchor_sigma_m > 0) || config.max_iterations < 1 || config.num_threads < 1)
     throw std::invalid_argument("pose graph: sigmas, loss scale, iterations, threads must be > 0");
   std::vector<double> q(4 * n), t(3 * n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -130,7 +130,7 @@ PoseGraphResult optimize_pose_graph(const std::vector<Eigen::Isometry3d>& initia
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   options.max_num_iterations = config.max_iterations;
-  options.num_threads = config.threads;
+  options.num_threads = config.num_threads;
   options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   PoseGraphResult r;

@@ -179,7 +179,7 @@ TEST_F(FeatureMatching, ConcurrentQueriesOnOneIndexAgree) {
   for (int t = 0; t < 4; ++t) {
     pool.emplace_back([&, t] {
       reg::MatchConfig c = config;
-      c.threads = 1 + t % 2;  // also splits within the call
+      c.num_threads = 1 + t % 2;  // also splits within the call
       results[t] = index.match(scan_->features, scan_->valid, c);
     });
   }

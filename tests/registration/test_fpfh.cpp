@@ -139,7 +139,7 @@ TEST(Fpfh, ThreadCountDoesNotChangeResult) {
   const auto est = reg::estimate_normals(points);
   const Normals normals = reg::orient_toward_point(points, est.normals, {6.f, 6.f, 3.f});
   reg::FpfhConfig one;
-  one.threads = 1;
+  one.num_threads = 1;
   const auto a = reg::compute_fpfh(points, normals, one);
   const auto b = reg::compute_fpfh(points, normals);  // 2 threads
   EXPECT_EQ((a.features - b.features).cwiseAbs().maxCoeff(), 0.f);

@@ -17,7 +17,7 @@ struct Checked {
 };
 
 Checked check_frames(const testing::TestWorld& tw, const World& world, const SensorSpec& s,
-                     const Trajectory& traj, std::size_t max_frames) {
+                     const SimTrajectory& traj, std::size_t max_frames) {
   Checked c;
   const double tol = 5 * s.range_sigma_m + 2e-3;
   const auto times = frame_times(s, traj);
@@ -95,7 +95,7 @@ TEST(Frames, PointsLieOnTheirModels) {
     const SensorSpec& s = sensor(name);
     MotionConfig m = name == "vlp16" ? vehicle_motion() : walking_motion();
     if (name == "ipad") m.look_sweep_deg = 30;
-    const Trajectory traj = make_trajectory({path}, m, 0.0, 9);
+    const SimTrajectory traj = make_trajectory({path}, m, 0.0, 9);
     const Checked c = check_frames(tw, world, s, traj, name == "ipad" ? 30 : 8);
     EXPECT_GT(c.surface, 1000u) << name;
     EXPECT_LE(c.recast_missed * 1000, c.surface) << name;
@@ -112,7 +112,7 @@ TEST(Frames, MotionDistortsRawFrames) {
   const MineLayout layout = testing::straight_drift(80);
   testing::TestWorld tw(layout);
   const SensorSpec& s = sensor("vlp16");
-  const Trajectory traj = make_trajectory({{{5, 0, 0}, {75, 0, 0}}}, vehicle_motion(), 0.0, 1);
+  const SimTrajectory traj = make_trajectory({{{5, 0, 0}, {75, 0, 0}}}, vehicle_motion(), 0.0, 1);
   const auto times = frame_times(s, traj);
   const double t0 = times[times.size() / 2];
   FrameEffects fx;

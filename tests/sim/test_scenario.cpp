@@ -59,9 +59,9 @@ ScenarioConfig small_config() {
 TEST(Scenario, SamePresetAndSeedGiveIdenticalFiles) {
   ScenarioConfig c = small_config();
   const fs::path a = temp_dir("det_a"), b = temp_dir("det_b");
-  c.threads = 2;
+  c.num_threads = 2;
   generate_scenario(c, a);
-  c.threads = 1;  // scheduling must not matter either
+  c.num_threads = 1;  // scheduling must not matter either
   generate_scenario(c, b);
   const auto fa = read_tree(a), fb = read_tree(b);
   ASSERT_GT(fa.size(), 10u);

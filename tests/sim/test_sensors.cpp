@@ -99,7 +99,7 @@ TEST(Sensors, ReturnsWithinRangeInDrift) {
       still[i].position = {30.0, 0.0, 1.5};
       still[i].orientation = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ());
     }
-    const Trajectory traj(still, 1.0);
+    const SimTrajectory traj(still, 1.0);
     FrameEffects fx;
     fx.dust = fx.movers = false;
     const PointCloud f = simulate_frame(tw.world, s, traj, 0.5, fx, 11);

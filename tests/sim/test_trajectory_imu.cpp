@@ -14,10 +14,10 @@ std::vector<std::vector<Eigen::Vector3d>> l_shaped_legs() {
   return {{{0, 0, 0}, {20, 0, 0}, {20, 15, -1.5}}, {{20, 15, -1.5}, {20, 5, -0.5}}};
 }
 
-TEST(Trajectory, WalkingSpeedAndVehicleSpeed) {
+TEST(SimTrajectory, WalkingSpeedAndVehicleSpeed) {
   for (const bool vehicle : {false, true}) {
     const MotionConfig m = vehicle ? vehicle_motion() : walking_motion();
-    const Trajectory t = make_trajectory(l_shaped_legs(), m, 10.0, 3);
+    const SimTrajectory t = make_trajectory(l_shaped_legs(), m, 10.0, 3);
     EXPECT_DOUBLE_EQ(t.start(), 10.0);
     double vmax = 0;
     const auto& s = t.samples();
@@ -36,7 +36,7 @@ TEST(Trajectory, WalkingSpeedAndVehicleSpeed) {
 }
 
 TEST(Imu, NoiseFreeImuIntegratesToTheTrajectory) {
-  const Trajectory t = make_trajectory(l_shaped_legs(), walking_motion(), 0.0, 3);
+  const SimTrajectory t = make_trajectory(l_shaped_legs(), walking_motion(), 0.0, 3);
   const ImuStream imu = simulate_imu(t, ImuConfig{}, false, 1);
   ASSERT_EQ(imu.samples.size(), t.samples().size() - 2);
   // At rest the accelerometer reads +g (specific force), the gyro zero.
@@ -62,7 +62,7 @@ TEST(Imu, NoiseFreeImuIntegratesToTheTrajectory) {
 }
 
 TEST(Imu, NoiseAndBiasAsConfigured) {
-  const Trajectory t = make_trajectory(l_shaped_legs(), walking_motion(), 0.0, 3);
+  const SimTrajectory t = make_trajectory(l_shaped_legs(), walking_motion(), 0.0, 3);
   const ImuConfig c;
   const ImuStream clean = simulate_imu(t, c, false, 1);
   const ImuStream noisy = simulate_imu(t, c, true, 1);

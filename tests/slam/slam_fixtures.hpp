@@ -25,7 +25,7 @@ namespace adit::slam::testing {
 struct SimRun {
   sim::Mine mine;
   std::unique_ptr<sim::RayCaster> caster;
-  sim::Trajectory trajectory;
+  sim::SimTrajectory trajectory;
   Trajectory truth;  ///< the trajectory's samples, T_world_sensor
   std::vector<double> times;
   std::vector<PointCloud> frames;

@@ -51,7 +51,7 @@ struct DriftSearchConfig {
   double distinct_rotation_deg = 20.0;
   double refine_distance = 1.0;  ///< m, ICP correspondence distance from a candidate, then half
   int refine_iterations = 10;
-  int threads = 2;
+  int num_threads = 2;
 };
 
 /// A place in a drift: the centre of the surface around it and the drift's direction there.

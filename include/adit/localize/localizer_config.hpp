@@ -43,7 +43,7 @@ struct LocalizerConfig {
     registration::MatchConfig c;
     c.k = 3;  // NOTES.md: 1-NN FPFH rarely repeats between a mobile scan and a map
     c.checks = 128;
-    c.threads = 2;
+    c.num_threads = 2;
     return c;
   }();
   /// At most this many query descriptors are matched (0: all), evenly spread over the scan;
@@ -107,6 +107,12 @@ struct LocalizerConfig {
   /// Coarse ICP iterates on at most this many coarse points, evenly spread (0: all); the
   /// coarse ranking still scores all of them. On fewer it can stop in a basin slid off the truth.
   int icp_coarse_max_points = 1500;
+  /// Coarse ICP may weigh residuals with a robust kernel, its width in coarse cells (none:
+  /// least squares). Tukey at one cell holds a short iPad scan's true pose where least squares
+  /// slides it off, but it tipped a look-alike negative over the wider band's verdict
+  /// (docs/calibration.md): off.
+  registration::RobustKernel icp_coarse_kernel = registration::RobustKernel::none;
+  double icp_coarse_kernel_cells = 1.0;
   /// Floor on RANSAC samples with gravity_aligned: a 2-point sample is all true matches (w^2)
   /// far more often than a 6-DoF 3-point one (w^3), so far fewer samples find one as surely.
   int gravity_min_iterations = 2500;
@@ -153,6 +159,12 @@ struct LocalizerConfig {
   /// slid competitor and joins the hypotheses, so the verdict can weigh it. RANSAC need not
   /// find one; the probe costs nothing where no fit is weak.
   std::vector<double> slide_probe_m = {2.5, 7.5};
+  /// A fit about to be `localized` is refined again from its pose turned both ways about each
+  /// scan axis through the scan's centroid, by angles that move the scan's farthest points
+  /// this far (m; empty: never; turn_probe.hpp): past fine ICP's reach, so that a start can
+  /// settle in another basin: a short scan's fit can rest tilted off its true pose, which
+  /// scores higher and which no search proposed (docs/calibration.md).
+  std::vector<double> turn_probe_m = {0.5, 1.0};
   /// Hypotheses closer than this after ICP are one (m, deg).
   double merge_translation = 0.5;
   double merge_rotation_deg = 5.0;

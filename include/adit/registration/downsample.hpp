@@ -25,7 +25,7 @@ struct IsolatedPointConfig {
   bool enabled = true;
   float radius = 0.5f;    ///< m
   int min_neighbors = 4;  ///< other points within radius needed to keep a point
-  int threads = 2;        ///< threads counting neighbours, >= 1 (the result does not depend on it)
+  int num_threads = 2;    ///< threads counting neighbours, >= 1 (the result does not depend on it)
 };
 
 enum class CellMode : std::uint8_t {

@@ -46,7 +46,7 @@ struct MatchConfig {
   /// Lowe's ratio test on feature distances (not squared): a source feature keeps its
   /// matches only if d(1st) < ratio * d(2nd); 0 disables it. 0.8-0.95 are usual.
   float ratio = 0.f;
-  int threads = 1;  ///< threads splitting the queries, >= 1
+  int num_threads = 1;  ///< threads splitting the queries, >= 1
 };
 
 /// k nearest neighbours of each query: column q holds query q's neighbours, nearest

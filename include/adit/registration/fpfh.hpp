@@ -20,7 +20,7 @@ namespace adit::registration {
 struct FpfhConfig {
   float radius = 2.5f;      ///< m (the paper: 5 x the 0.5 m voxel, normals at 1 m)
   int max_neighbors = 100;  ///< nearest neighbours kept within the radius
-  int threads = 2;          ///< >= 1; the result does not depend on it
+  int num_threads = 2;      ///< >= 1; the result does not depend on it
   /// The neighbour lists found for the first pass are kept for the second up to this many
   /// entries in all (8 bytes each); a larger cloud (a map build) is searched twice.
   std::size_t max_cached_neighbors = 20'000'000;

@@ -117,7 +117,7 @@ PreparedCloud prepare_cloud(const Points& points, const Viewpoints& viewpoints,
                             bool build_feature_index, const GlobalRegistrationConfig& config);
 
 struct RegistrationCandidate {
-  Hypothesis coarse;  ///< RANSAC's hypothesis (scores at the feature scale)
+  RansacCandidate coarse;  ///< RANSAC's hypothesis (scores at the feature scale)
   Eigen::Isometry3d screened = Eigen::Isometry3d::Identity();  ///< after the screening ICP
   double screen_support = 0.0;  ///< share of feature points within screen_plane_distance
   IcpResult refined;            ///< ICP from it, on the ICP-scale points (the best: polished)

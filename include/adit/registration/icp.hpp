@@ -7,12 +7,12 @@
 
 #include "adit/registration/information.hpp"
 #include "adit/registration/point_index.hpp"
+#include "adit/registration/point_to_plane.hpp"
 #include "adit/registration/types.hpp"
 
 namespace adit::registration {
 
 enum class IcpMethod { point_to_plane, point_to_point };
-enum class RobustKernel { none, huber, cauchy, tukey };
 
 struct IcpConfig {
   IcpMethod method = IcpMethod::point_to_plane;

@@ -20,7 +20,7 @@ struct NormalConfig {
   float radius = 1.0f;      ///< m (the paper: 2 x the 0.5 m voxel)
   int max_neighbors = 100;  ///< nearest neighbours kept within the radius
   int min_neighbors = 5;    ///< fewer (the point included) -> invalid normal
-  int threads = 2;          ///< >= 1; the result does not depend on it
+  int num_threads = 2;      ///< >= 1; the result does not depend on it
 };
 
 struct NormalEstimate {

@@ -66,7 +66,7 @@ struct RansacConfig {
   std::uint64_t seed = 0x5eed;
 };
 
-struct Hypothesis {
+struct RansacCandidate {
   Eigen::Isometry3d T_target_source = Eigen::Isometry3d::Identity();
   int correspondence_inliers = 0;  ///< correspondences within inlier_distance
   double inlier_ratio = 0.0;       ///< correspondence_inliers / correspondences
@@ -86,7 +86,7 @@ struct RansacStats {
 };
 
 struct RansacResult {
-  std::vector<Hypothesis> hypotheses;  ///< best first (fitness, then RMSE), pairwise distinct
+  std::vector<RansacCandidate> hypotheses;  ///< best first (fitness, then RMSE), pairwise distinct
   RansacStats stats;
 };
 

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
+#include "adit/imu_sample.hpp"
 
 #include "adit/sim/trajectory.hpp"
 
@@ -21,12 +22,6 @@ struct ImuConfig {
   double accel_bias_walk = 3.0e-4;      ///< m/s^3/sqrt(Hz)
 };
 
-struct ImuSample {
-  double t = 0;
-  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();
-  Eigen::Vector3d accel = Eigen::Vector3d::Zero();
-};
-
 struct ImuStream {
   std::vector<ImuSample> samples;  ///< one per trajectory sample (ends excluded)
   Eigen::Vector3d gyro_bias0 = Eigen::Vector3d::Zero();  ///< turn-on biases
@@ -34,7 +29,7 @@ struct ImuStream {
 };
 
 /// Noise-free when `noisy` is false (for checks against the trajectory).
-ImuStream simulate_imu(const Trajectory& trajectory, const ImuConfig& config, bool noisy,
+ImuStream simulate_imu(const SimTrajectory& trajectory, const ImuConfig& config, bool noisy,
                        std::uint64_t seed);
 
 }  // namespace adit::sim

@@ -32,10 +32,11 @@ struct FrameEffects {
 
 /// The frame starting at `frame_start_s`. PointCloud: origin zero, points in the sensor
 /// frame at each point's time, time (absolute s), ring, intensity, classification.
-PointCloud simulate_frame(const World& world, const SensorSpec& spec, const Trajectory& trajectory,
-                          double frame_start_s, const FrameEffects& effects, std::uint64_t seed);
+PointCloud simulate_frame(const World& world, const SensorSpec& spec,
+                          const SimTrajectory& trajectory, double frame_start_s,
+                          const FrameEffects& effects, std::uint64_t seed);
 
 /// Frame start times of `spec` over the trajectory (whole frames only).
-std::vector<double> frame_times(const SensorSpec& spec, const Trajectory& trajectory);
+std::vector<double> frame_times(const SensorSpec& spec, const SimTrajectory& trajectory);
 
 }  // namespace adit::sim

@@ -50,7 +50,7 @@ struct ScenarioConfig {
   /// after the mapping run: the map holds the old face and nothing past it, and every map
   /// section is taken across an old face (negatives unchanged).
   double excavation_m = 0;
-  int threads = 2;
+  int num_threads = 2;
 };
 
 /// Called from the calling thread between steps: stage name, done, total.

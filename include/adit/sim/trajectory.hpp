@@ -40,10 +40,10 @@ struct Pose {
   Eigen::Isometry3d isometry() const;
 };
 
-class Trajectory {
+class SimTrajectory {
  public:
-  Trajectory() = default;
-  Trajectory(std::vector<Pose> samples, double rate_hz);
+  SimTrajectory() = default;
+  SimTrajectory(std::vector<Pose> samples, double rate_hz);
   double start() const { return samples_.front().t; }
   double end() const { return samples_.back().t; }
   double rate_hz() const { return rate_hz_; }
@@ -62,7 +62,7 @@ class Trajectory {
 /// A trajectory along `legs` (floor-centre polylines, each leg's end is the next one's
 /// start; the sensor stops and turns in place between legs), starting at `start_time`.
 /// Throws std::invalid_argument for empty or degenerate legs.
-Trajectory make_trajectory(const std::vector<std::vector<Eigen::Vector3d>>& legs,
-                           const MotionConfig& motion, double start_time, std::uint64_t seed);
+SimTrajectory make_trajectory(const std::vector<std::vector<Eigen::Vector3d>>& legs,
+                              const MotionConfig& motion, double start_time, std::uint64_t seed);
 
 }  // namespace adit::sim

@@ -4,14 +4,9 @@
 
 #include <Eigen/Geometry>
 #include <vector>
+#include "adit/imu_sample.hpp"
 
 namespace adit::slam {
-
-struct ImuSample {
-  double t = 0;                                     ///< s
-  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();   ///< rad/s, body frame
-  Eigen::Vector3d accel = Eigen::Vector3d::Zero();  ///< m/s^2 specific force, body frame
-};
 
 /// Increments over [t0, t1], starting at orientation R0 (odometry frame <- body), with
 /// the gyro bias removed; gravity and the accelerometer bias are NOT removed here

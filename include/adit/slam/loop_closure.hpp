@@ -30,7 +30,7 @@ struct LoopClosureConfig {
   double max_rmse_m = 0.15;         ///< m
   double max_correction_m = 10.0;   ///< m, ICP result against the initial guess
   double information_scale = 0.05;  ///< inflation of the ICP's information (correlated errors)
-  int threads = 2;
+  int num_threads = 2;
 };
 
 /// Where a loop candidate came from.

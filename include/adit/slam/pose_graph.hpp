@@ -56,7 +56,7 @@ struct PoseGraphConfig {
   double gravity_sigma_rad = 0.02;       ///< rad
   double anchor_sigma_m = 0.03;          ///< m
   int max_iterations = 100;
-  int threads = 2;
+  int num_threads = 2;
 };
 
 struct PoseGraphResult {
