@@ -97,48 +97,60 @@ void creation_date(std::uint16_t& day_of_year, std::uint16_t& year) {
 
 }  // namespace
 
-void write_las(std::ostream& out, const PointCloud& cloud, const WriteOptions& options) {
-  const int minor = options.las_minor_version;
+namespace {
+
+// What the file will be: version, point format, scale, and the points' bounds and offset.
+struct LasPlan {
+  int minor = 2, format = 0;
+  double scale = 0.001;
+  PointLayout layout;
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+
+  std::int32_t quantize(double v, int k) const {
+    return static_cast<std::int32_t>(std::llround((v - offset[k]) / scale));
+  }
+  double dequantize(std::int32_t q, int k) const { return q * scale + offset[k]; }
+};
+
+// The options and the cloud checked against what LAS can hold; bounds in double, the offset
+// the minimum rounded down to a whole metre.
+LasPlan plan_las(const PointCloud& cloud, const WriteOptions& options) {
+  LasPlan plan;
+  const int minor = plan.minor = options.las_minor_version;
   if (minor != 2 && minor != 4)
     refuse("las_minor_version must be 2 or 4, not " + std::to_string(minor));
-  const int format =
+  const int format = plan.format =
       options.las_point_format == -1 ? (minor == 2 ? 0 : 6) : options.las_point_format;
   const bool allowed = (format >= 0 && format <= 3) || (minor == 4 && format >= 6 && format <= 8);
   if (!allowed)
     refuse("point data record format " + std::to_string(format) + " cannot be written as LAS 1." +
            std::to_string(minor) + " (LAS 1.2: 0-3; LAS 1.4: 0-3 and 6-8)");
-  const double scale = options.las_scale;
+  const double scale = plan.scale = options.las_scale;
   if (!std::isfinite(scale) || scale <= 0.0)
     refuse("las_scale must be a positive number of metres, not " + std::to_string(scale));
   const std::size_t n = cloud.size();
   if (minor == 2 && n > std::numeric_limits<std::uint32_t>::max())
     refuse(std::to_string(n) + " points do not fit LAS 1.2's 32-bit count: write LAS 1.4");
-  const PointLayout layout = point_layout(format);
+  plan.layout = point_layout(format);
 
-  // Bounds in double; the offset is the minimum rounded down to a whole metre.
-  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d a = cloud.absolute(i);
     if (!a.allFinite()) refuse("point " + std::to_string(i) + " has a non-finite coordinate");
-    if (i == 0) lo = hi = a;
-    lo = lo.cwiseMin(a);
-    hi = hi.cwiseMax(a);
+    if (i == 0) plan.lo = plan.hi = a;
+    plan.lo = plan.lo.cwiseMin(a);
+    plan.hi = plan.hi.cwiseMax(a);
   }
-  const Eigen::Vector3d offset =
-      n == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(lo.array().floor());
+  plan.offset = n == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(plan.lo.array().floor());
   const double limit = static_cast<double>(std::numeric_limits<std::int32_t>::max()) - 0.5;
   const char* axis[3] = {"x", "y", "z"};
   for (int k = 0; k < 3; ++k)
-    if ((hi[k] - offset[k]) / scale > limit)
-      refuse(std::string(axis[k]) + " spans " + std::to_string(hi[k] - offset[k]) +
-             " m from the offset " + std::to_string(offset[k]) +
+    if ((plan.hi[k] - plan.offset[k]) / scale > limit)
+      refuse(std::string(axis[k]) + " spans " + std::to_string(plan.hi[k] - plan.offset[k]) +
+             " m from the offset " + std::to_string(plan.offset[k]) +
              ", which does not fit LAS's 32-bit integers at scale " + std::to_string(scale) +
              " m: use a coarser las_scale");
-  auto quantize = [&](double v, int k) {
-    return static_cast<std::int32_t>(std::llround((v - offset[k]) / scale));
-  };
-  auto dequantize = [&](std::int32_t q, int k) { return q * scale + offset[k]; };
-  if (cloud.has_classification() && !layout.extended) {
+  if (cloud.has_classification() && !plan.layout.extended) {
     const auto big = std::find_if(cloud.classification.begin(), cloud.classification.end(),
                                   [](std::uint8_t c) { return c > 31; });
     if (big != cloud.classification.end())
@@ -146,16 +158,17 @@ void write_las(std::ostream& out, const PointCloud& cloud, const WriteOptions& o
              " does not fit the 5 bits of point format " + std::to_string(format) +
              ": write LAS 1.4 with point format 6");
   }
+  return plan;
+}
 
-  std::uint16_t global_encoding = 0;
-  const Records vlrs = crs_records(cloud.crs, minor, global_encoding);
-
-  const std::size_t header_size = min_header_size(minor);
+std::vector<std::byte> las_header(const LasPlan& plan, std::size_t n, const Records& vlrs,
+                                  std::uint16_t global_encoding) {
+  const std::size_t header_size = min_header_size(plan.minor);
   std::vector<std::byte> h(header_size);
   put_string(h.data(), kSignature, 4);
   put<std::uint16_t>(&h[hdr::global_encoding], global_encoding);
   h[hdr::version_major] = std::byte{1};
-  h[hdr::version_minor] = static_cast<std::byte>(minor);
+  h[hdr::version_minor] = static_cast<std::byte>(plan.minor);
   put_string(&h[hdr::system_identifier], "Adit", 32);
   put_string(&h[hdr::generating_software], "Adit point cloud I/O", 32);
   std::uint16_t day = 0, year = 0;
@@ -166,32 +179,34 @@ void write_las(std::ostream& out, const PointCloud& cloud, const WriteOptions& o
   put<std::uint32_t>(&h[hdr::offset_to_points],
                      static_cast<std::uint32_t>(header_size + vlrs.bytes.size()));
   put<std::uint32_t>(&h[hdr::number_of_vlrs], vlrs.count);
-  h[hdr::point_format] = static_cast<std::byte>(format);
-  put<std::uint16_t>(&h[hdr::record_length], static_cast<std::uint16_t>(layout.min_length));
+  h[hdr::point_format] = static_cast<std::byte>(plan.format);
+  put<std::uint16_t>(&h[hdr::record_length], static_cast<std::uint16_t>(plan.layout.min_length));
   // Every point is written as return 1 of 1. LAS 1.4 point formats 6+ leave the legacy
   // counts at zero; older formats fill them when the count fits.
-  const bool legacy = !layout.extended && n <= std::numeric_limits<std::uint32_t>::max();
+  const bool legacy = !plan.layout.extended && n <= std::numeric_limits<std::uint32_t>::max();
   if (legacy) {
     put<std::uint32_t>(&h[hdr::legacy_point_count], static_cast<std::uint32_t>(n));
     put<std::uint32_t>(&h[hdr::legacy_points_by_return], static_cast<std::uint32_t>(n));
   }
   for (int k = 0; k < 3; ++k) {
-    put<double>(&h[hdr::scale + 8 * k], scale);
-    put<double>(&h[hdr::offset + 8 * k], offset[k]);
-    const double qlo = n == 0 ? 0.0 : dequantize(quantize(lo[k], k), k);
-    const double qhi = n == 0 ? 0.0 : dequantize(quantize(hi[k], k), k);
+    put<double>(&h[hdr::scale + 8 * k], plan.scale);
+    put<double>(&h[hdr::offset + 8 * k], plan.offset[k]);
+    const double qlo = n == 0 ? 0.0 : plan.dequantize(plan.quantize(plan.lo[k], k), k);
+    const double qhi = n == 0 ? 0.0 : plan.dequantize(plan.quantize(plan.hi[k], k), k);
     put<double>(&h[hdr::max_x + 16 * k], qhi);
     put<double>(&h[hdr::max_x + 16 * k + 8], qlo);
   }
-  if (minor >= 4) {
+  if (plan.minor >= 4) {
     put<std::uint64_t>(&h[hdr::point_count], n);
     put<std::uint64_t>(&h[hdr::points_by_return], n);
   }
-  out.write(reinterpret_cast<const char*>(h.data()), static_cast<std::streamsize>(h.size()));
-  out.write(reinterpret_cast<const char*>(vlrs.bytes.data()),
-            static_cast<std::streamsize>(vlrs.bytes.size()));
+  return h;
+}
 
-  const std::size_t length = layout.min_length;
+// The point records, in chunks.
+void put_points(std::ostream& out, const PointCloud& cloud, const LasPlan& plan) {
+  const PointLayout& layout = plan.layout;
+  const std::size_t n = cloud.size(), length = layout.min_length;
   constexpr std::size_t kChunk = 8192;
   std::vector<std::byte> buf;
   for (std::size_t start = 0; start < n; start += kChunk) {
@@ -201,7 +216,7 @@ void write_las(std::ostream& out, const PointCloud& cloud, const WriteOptions& o
       const std::size_t i = start + j;
       std::byte* p = buf.data() + j * length;
       const Eigen::Vector3d a = cloud.absolute(i);
-      for (int k = 0; k < 3; ++k) put<std::int32_t>(p + 4 * k, quantize(a[k], k));
+      for (int k = 0; k < 3; ++k) put<std::int32_t>(p + 4 * k, plan.quantize(a[k], k));
       if (cloud.has_intensity()) {
         const float v = cloud.intensity[i];
         const float c = std::isfinite(v) ? std::clamp(std::round(v), 0.f, 65535.f) : 0.f;
@@ -214,6 +229,19 @@ void write_las(std::ostream& out, const PointCloud& cloud, const WriteOptions& o
     }
     out.write(reinterpret_cast<const char*>(buf.data()), static_cast<std::streamsize>(buf.size()));
   }
+}
+
+}  // namespace
+
+void write_las(std::ostream& out, const PointCloud& cloud, const WriteOptions& options) {
+  const LasPlan plan = plan_las(cloud, options);
+  std::uint16_t global_encoding = 0;
+  const Records vlrs = crs_records(cloud.crs, plan.minor, global_encoding);
+  const std::vector<std::byte> h = las_header(plan, cloud.size(), vlrs, global_encoding);
+  out.write(reinterpret_cast<const char*>(h.data()), static_cast<std::streamsize>(h.size()));
+  out.write(reinterpret_cast<const char*>(vlrs.bytes.data()),
+            static_cast<std::streamsize>(vlrs.bytes.size()));
+  put_points(out, cloud, plan);
 }
 
 }  // namespace adit::io::detail
