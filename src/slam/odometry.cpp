@@ -80,13 +80,13 @@ double Odometry::threshold() const {
   return std::clamp(3.0 * sigma, config_.min_threshold, config_.initial_threshold);
 }
 
-const OdometryFrame& Odometry::process(const PointCloud& frame, double t) {
-  if (!frames_.empty() && !(t > frames_.back().t))
-    throw std::invalid_argument("Odometry: frame time " + std::to_string(t) + " does not increase");
-  check_consistent(frame);
-  // 1. Points within range, with their times.
+namespace {
+
+// The frame's points within range, and their times on the frame's clock (a frame whose point
+// times are relative to its start is moved to t).
+std::vector<Eigen::Vector3d> ranged_points(const PointCloud& frame, double t,
+                                           const OdometryConfig& c, std::vector<double>& times) {
   std::vector<Eigen::Vector3d> pts;
-  std::vector<double> times;
   pts.reserve(frame.size());
   double offset = 0;
   if (frame.has_time()) {
@@ -98,20 +98,50 @@ const OdometryFrame& Odometry::process(const PointCloud& frame, double t) {
   for (std::size_t i = 0; i < frame.size(); ++i) {
     const Eigen::Vector3d p = frame.absolute(i);
     const double r = p.norm();
-    if (!p.allFinite() || r < config_.min_range || r > config_.max_range) continue;
+    if (!p.allFinite() || r < c.min_range || r > c.max_range) continue;
     pts.push_back(p);
     if (frame.has_time()) times.push_back(frame.time[i] + offset);
   }
+  return pts;
+}
+
+}  // namespace
+
+const OdometryFrame& Odometry::process(const PointCloud& frame, double t) {
+  if (!frames_.empty() && !(t > frames_.back().t))
+    throw std::invalid_argument("Odometry: frame time " + std::to_string(t) + " does not increase");
+  check_consistent(frame);
+  std::vector<double> times;
+  std::vector<Eigen::Vector3d> pts = ranged_points(frame, t, config_, times);
   OdometryFrame out;
   out.t = t;
   const bool first = frames_.empty();
   const double dt = first ? 0.0 : t - frames_.back().t;
   if (!first) frame_period_ = dt;
-  // 2. Prediction.
-  Eigen::Isometry3d T_prev = first ? Eigen::Isometry3d::Identity() : frames_.back().T_odom_sensor;
+  const Eigen::Isometry3d T_prev =
+      first ? Eigen::Isometry3d::Identity() : frames_.back().T_odom_sensor;
+  const Eigen::Isometry3d T_pred = predict(t, dt, T_prev);
+  const Eigen::Isometry3d mid_from_stamp = deskew_sweep(pts, times, t, T_pred.linear(), out);
+  last_points_ = pts;
+  const double v = map_.config().voxel_size;
+  std::vector<Eigen::Vector3d> map_pts = voxelize(pts, config_.map_voxel_ratio * v);
+  const std::vector<Eigen::Vector3d> src = voxelize(map_pts, config_.source_voxel_ratio * v);
+  out.points = src.size();
+  Eigen::Isometry3d T = T_pred;
+  if (!first && !map_.empty() && src.size() >= 6)
+    T = register_to_map(src, T_prev, T_pred, mid_from_stamp, t, dt, out);
+  out.T_odom_sensor = T;
+  // The map takes the frame's points at their pose.
+  points_pose_ = T * mid_from_stamp;
+  for (auto& p : map_pts) p = points_pose_ * p;
+  map_.add(map_pts, points_pose_.translation());
+  frames_.push_back(out);
+  return frames_.back();
+}
+
+Eigen::Isometry3d Odometry::predict(double t, double dt, const Eigen::Isometry3d& T_prev) {
   Eigen::Matrix3d R_pred = T_prev.linear();
-  const Eigen::Vector3d w_frame = angular_rate_;
-  if (first) {
+  if (frames_.empty()) {
     Eigen::Vector3d c0 = Eigen::Vector3d::Zero();
     if (has_imu()) {
       // Gravity as the mean specific force over the first 0.2 s (the filter refines it).
@@ -134,11 +164,17 @@ const OdometryFrame& Odometry::process(const PointCloud& frame, double t) {
   Eigen::Isometry3d T_pred = Eigen::Isometry3d::Identity();
   T_pred.linear() = R_pred;
   T_pred.translation() = filter_->position();
-  // 3. Deskew to the middle of the sweep with the predicted twist (about the middle, an
-  // error in the twist bends the frame symmetrically instead of turning it, so it does not
-  // feed back into the next twist estimate).
+  return T_pred;
+}
+
+// Deskews to the middle of the sweep with the predicted twist (about the middle, an error in
+// the twist bends the frame symmetrically instead of turning it, so it does not feed back into
+// the next twist estimate). Returns the pose at the points' time relative to the stamp's.
+Eigen::Isometry3d Odometry::deskew_sweep(std::vector<Eigen::Vector3d>& pts,
+                                         const std::vector<double>& times, double t,
+                                         const Eigen::Matrix3d& R_pred, OdometryFrame& out) const {
   Twist tw;
-  tw.angular = w_frame;
+  tw.angular = angular_rate_;
   tw.linear = R_pred.transpose() * filter_->velocity();
   double t_mid = t;
   std::optional<Eigen::Matrix3d> R_stamp_mid;  // from the gyro track, when there is one
@@ -157,64 +193,59 @@ const OdometryFrame& Odometry::process(const PointCloud& frame, double t) {
     }
     out.deskewed = true;
   }
-  last_points_ = pts;
-  const double v = map_.config().voxel_size;
-  std::vector<Eigen::Vector3d> map_pts = voxelize(pts, config_.map_voxel_ratio * v);
-  std::vector<Eigen::Vector3d> src = voxelize(map_pts, config_.source_voxel_ratio * v);
-  out.points = src.size();
-  // Poses at the points' reference time (mid) and at the frame's timestamp.
   // The gyro track also turns the pose at the points' time into the stamp's: under
   // vibration the mean rate of the sweep misses the turn to its middle by tenths of a degree.
   Eigen::Isometry3d mid_from_stamp = twist_exp(tw, t_mid - t);
   if (R_stamp_mid) mid_from_stamp.linear() = *R_stamp_mid;
-  const Eigen::Isometry3d stamp_from_mid = mid_from_stamp.inverse();
-  // 4. Registration.
+  return mid_from_stamp;
+}
+
+// Registers the frame's points to the local map from the prediction, updates the motion
+// filter, the adaptive threshold, the gyro bias and the angular rate; returns the pose.
+Eigen::Isometry3d Odometry::register_to_map(const std::vector<Eigen::Vector3d>& src,
+                                            const Eigen::Isometry3d& T_prev,
+                                            const Eigen::Isometry3d& T_pred,
+                                            const Eigen::Isometry3d& mid_from_stamp, double t,
+                                            double dt, OdometryFrame& out) {
   Eigen::Isometry3d T = T_pred;
-  if (!first && !map_.empty() && src.size() >= 6) {
-    out.threshold = threshold();
-    const FrameRegistration reg =
-        register_frame(src, map_, T_pred * mid_from_stamp, out.threshold, config_.registration);
-    const Eigen::Isometry3d T_reg = reg.T_odom_sensor * stamp_from_mid;
-    out.iterations = reg.iterations;
-    out.inliers = reg.inliers;
-    out.rmse = reg.rmse;
-    out.degenerate = !reg.held.empty();
-    out.min_eigenvalue = reg.information_at_prediction.eigenvalues(0);
-    for (int i : reg.held) out.weak_axes.push_back(reg.information_at_prediction.dominant_axis(i));
-    if (reg.inliers >= 6) {
-      const double sigma = std::max(reg.rmse, 0.01);
-      const Eigen::Matrix3d cov = config_.measurement_inflation *
-                                  translation_covariance(reg.information_at_prediction, sigma,
-                                                         reg.held, config_.weak_variance);
-      const auto held = weak_translations(reg.information_at_prediction, reg.held);
-      filter_->update(T_reg.translation(), cov, held);
-      hold_steady_velocity(t, held);
-      T.linear() = T_reg.linear();
-      T.translation() = filter_->position();
-    }
-    // Adaptive threshold: how far the prediction was from the result, counted only for
-    // frames that moved (at rest every deviation is ~0 and the threshold would collapse to
-    // its floor just before the carrier sets off, so the first metres lag out of reach).
-    if (motion_metric(T_prev.inverse() * T) > config_.min_motion) {
-      const double dev = motion_metric(T_pred.inverse() * T);
-      deviation_sq_sum_ += dev * dev;
-      ++deviation_count_;
-    }
-    const Eigen::Vector3d drot = log_so3(R_pred.transpose() * T.linear());
-    if (has_imu() && !out.degenerate && dt > 0) gyro_bias_ -= config_.gyro_bias_gain * drot / dt;
-    if (dt > 0) {
-      const double a = config_.angular_rate_gain;
-      angular_rate_ =
-          (1 - a) * angular_rate_ + a * log_so3(T_prev.linear().transpose() * T.linear()) / dt;
-    }
+  out.threshold = threshold();
+  const FrameRegistration reg =
+      register_frame(src, map_, T_pred * mid_from_stamp, out.threshold, config_.registration);
+  const Eigen::Isometry3d T_reg = reg.T_odom_sensor * mid_from_stamp.inverse();
+  out.iterations = reg.iterations;
+  out.inliers = reg.inliers;
+  out.rmse = reg.rmse;
+  out.degenerate = !reg.held.empty();
+  out.min_eigenvalue = reg.information_at_prediction.eigenvalues(0);
+  for (int i : reg.held) out.weak_axes.push_back(reg.information_at_prediction.dominant_axis(i));
+  if (reg.inliers >= 6) {
+    const double sigma = std::max(reg.rmse, 0.01);
+    const Eigen::Matrix3d cov =
+        config_.measurement_inflation * translation_covariance(reg.information_at_prediction, sigma,
+                                                               reg.held, config_.weak_variance);
+    const auto held = weak_translations(reg.information_at_prediction, reg.held);
+    filter_->update(T_reg.translation(), cov, held);
+    hold_steady_velocity(t, held);
+    T.linear() = T_reg.linear();
+    T.translation() = filter_->position();
   }
-  out.T_odom_sensor = T;
-  // 5. Map update.
-  points_pose_ = T * mid_from_stamp;
-  for (auto& p : map_pts) p = points_pose_ * p;
-  map_.add(map_pts, points_pose_.translation());
-  frames_.push_back(out);
-  return frames_.back();
+  // Adaptive threshold: how far the prediction was from the result, counted only for
+  // frames that moved (at rest every deviation is ~0 and the threshold would collapse to
+  // its floor just before the carrier sets off, so the first metres lag out of reach).
+  if (motion_metric(T_prev.inverse() * T) > config_.min_motion) {
+    const double dev = motion_metric(T_pred.inverse() * T);
+    deviation_sq_sum_ += dev * dev;
+    ++deviation_count_;
+  }
+  const Eigen::Matrix3d& R_pred = T_pred.linear();
+  const Eigen::Vector3d drot = log_so3(R_pred.transpose() * T.linear());
+  if (has_imu() && !out.degenerate && dt > 0) gyro_bias_ -= config_.gyro_bias_gain * drot / dt;
+  if (dt > 0) {
+    const double a = config_.angular_rate_gain;
+    angular_rate_ =
+        (1 - a) * angular_rate_ + a * log_so3(T_prev.linear().transpose() * T.linear()) / dt;
+  }
+  return T;
 }
 
 void Odometry::hold_steady_velocity(double t, const std::vector<Eigen::Vector3d>& held) {

@@ -89,6 +89,16 @@ class Odometry {
   const Eigen::Isometry3d& last_points_pose() const { return points_pose_; }
 
  private:
+  // The steps of process().
+  Eigen::Isometry3d predict(double t, double dt, const Eigen::Isometry3d& T_prev);
+  Eigen::Isometry3d deskew_sweep(std::vector<Eigen::Vector3d>& pts,
+                                 const std::vector<double>& times, double t,
+                                 const Eigen::Matrix3d& R_pred, OdometryFrame& out) const;
+  Eigen::Isometry3d register_to_map(const std::vector<Eigen::Vector3d>& src,
+                                    const Eigen::Isometry3d& T_prev,
+                                    const Eigen::Isometry3d& T_pred,
+                                    const Eigen::Isometry3d& mid_from_stamp, double t, double dt,
+                                    OdometryFrame& out);
   double threshold() const;
   /// After a frame's update: the steady velocity and, with an IMU, its hold along `held`.
   void hold_steady_velocity(double t, const std::vector<Eigen::Vector3d>& held);
