@@ -21,21 +21,9 @@ std::string direction_name(const Eigen::Vector3d& d, const char* kind) {
   return buf;
 }
 
-}  // namespace
-
-double largest_sigma(const Eigen::Matrix3d& block, Eigen::Vector3d* direction) {
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(block);
-  if (direction) *direction = es.eigenvectors().col(2);
-  return std::sqrt(std::max(0.0, es.eigenvalues()(2)));
-}
-
-Verdict decide(const VerdictInput& in, const VerdictConfig& config) {
-  Verdict v;
-  if (in.hypotheses.empty()) {
-    v.reason = Reason::no_overlap;
-    v.detail = "no pose hypothesis survived registration: the scan matches nothing in the map";
-    return v;
-  }
+// The best score's nearest rival among the distinct poses whose residuals pass the test the
+// best must pass: second / best.
+double rival_ratio(const VerdictInput& in, const VerdictConfig& config) {
   const double best = in.hypotheses[0].score;
   double second = 0.0;
   const double rival_rmse = config.rival_max_rmse_ratio * in.verification_distance;
@@ -44,19 +32,53 @@ Verdict decide(const VerdictInput& in, const VerdictConfig& config) {
     if (config.rival_max_rmse_ratio > 0 && h.inlier_rmse_m > rival_rmse) continue;
     second = std::max(second, h.score);
   }
-  v.ambiguity_ratio = best > 0 ? second / best : 0.0;
+  return best > 0 ? second / best : 0.0;
+}
 
+// How well the best pose is held: its largest position and orientation sigmas against the
+// caller's tolerance.
+struct Spread {
+  double sigma_t = 0, sigma_r_deg = 0;
+  bool weak_t = false, weak_r = false;
+};
+
+// The covariance (inflated for correlated neighbours) and the directions it leaves loose.
+Spread spread_of(const VerdictInput& in, Verdict& v) {
+  Spread s;
   const double inflation = std::max(1.0, in.points_per_cell);
   v.covariance = in.information.covariance(in.sigma) * inflation;
   Eigen::Vector3d t_dir, r_dir;
-  const double sigma_t = largest_sigma(v.covariance.topLeftCorner<3, 3>(), &t_dir);
-  const double sigma_r_deg =
-      largest_sigma(v.covariance.bottomRightCorner<3, 3>(), &r_dir) * 180.0 / M_PI;
+  s.sigma_t = largest_sigma(v.covariance.topLeftCorner<3, 3>(), &t_dir);
+  s.sigma_r_deg = largest_sigma(v.covariance.bottomRightCorner<3, 3>(), &r_dir) * 180.0 / M_PI;
   for (const int i : in.information.weak_directions)
     v.degenerate_directions.emplace_back(pose_axis_name(in.information.dominant_axis(i)));
-  const bool weak_t = sigma_t > in.tolerance_m, weak_r = sigma_r_deg > in.tolerance_deg;
-  if (weak_t) v.degenerate_directions.push_back(direction_name(t_dir, "translation"));
-  if (weak_r) v.degenerate_directions.push_back(direction_name(r_dir, "rotation"));
+  s.weak_t = s.sigma_t > in.tolerance_m;
+  s.weak_r = s.sigma_r_deg > in.tolerance_deg;
+  if (s.weak_t) v.degenerate_directions.push_back(direction_name(t_dir, "translation"));
+  if (s.weak_r) v.degenerate_directions.push_back(direction_name(r_dir, "rotation"));
+  return s;
+}
+
+}  // namespace
+
+double largest_sigma(const Eigen::Matrix3d& block, Eigen::Vector3d* direction) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(block);
+  if (direction) *direction = es.eigenvectors().col(2);
+  return std::sqrt(std::max(0.0, es.eigenvalues()(2)));
+}
+
+// The first test the best fails refuses it: support, residuals, rivals (stricter for a fit
+// weak along the drift and for the drift search's), then its spread.
+Verdict decide(const VerdictInput& in, const VerdictConfig& config) {
+  Verdict v;
+  if (in.hypotheses.empty()) {
+    v.reason = Reason::no_overlap;
+    v.detail = "no pose hypothesis survived registration: the scan matches nothing in the map";
+    return v;
+  }
+  const double best = in.hypotheses[0].score;
+  v.ambiguity_ratio = rival_ratio(in, config);
+  const auto [sigma_t, sigma_r_deg, weak_t, weak_r] = spread_of(in, v);
 
   if (best < config.min_score) {
     v.reason = Reason::no_overlap;
