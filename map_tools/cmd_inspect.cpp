@@ -33,38 +33,33 @@ std::string range(const nlohmann::json& box, int axis) {
          fixed(box["max"][axis].get<double>(), 3);
 }
 
-int run_inspect(const InspectOptions& o) {
-  // Verify first, so that a damaged file gets the full list of failed checksums.
+// Every section's checksum against its stored one.
+nlohmann::json verify_checksums(const std::string& map, bool& all_ok) {
   nlohmann::json checks = nlohmann::json::array();
-  bool all_ok = true;
-  if (o.verify) {
-    for (const auto& c : map::verify_package(o.map)) {
-      checks.push_back({{"what", c.what},
-                        {"stored", hex(c.stored)},
-                        {"computed", hex(c.computed)},
-                        {"ok", c.ok()}});
-      all_ok = all_ok && c.ok();
-    }
-    if (!all_ok) {
-      if (o.json) {
-        std::cout
-            << nlohmann::json{{"file", o.map}, {"verified", false}, {"checksums", checks}}.dump(2)
-            << '\n';
-      } else {
-        for (const auto& c : checks)
-          std::cout << "  " << (c["ok"].get<bool>() ? "ok      " : "MISMATCH") << "  "
-                    << c["what"].get<std::string>() << "  stored " << c["stored"].get<std::string>()
-                    << " computed " << c["computed"].get<std::string>() << '\n';
-      }
-      std::cerr << "adit-map inspect: " << o.map << ": checksum verification failed\n";
-      return failure;
-    }
+  all_ok = true;
+  for (const auto& c : map::verify_package(map)) {
+    checks.push_back({{"what", c.what},
+                      {"stored", hex(c.stored)},
+                      {"computed", hex(c.computed)},
+                      {"ok", c.ok()}});
+    all_ok = all_ok && c.ok();
   }
-  const auto t0 = std::chrono::steady_clock::now();
-  const map::MapPackage m(o.map);
-  const double load_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const nlohmann::json h = nlohmann::json::parse(m.header_json());
+  return checks;
+}
+
+void print_failed_checks(const InspectOptions& o, const nlohmann::json& checks) {
+  if (o.json) {
+    std::cout << nlohmann::json{{"file", o.map}, {"verified", false}, {"checksums", checks}}.dump(2)
+              << '\n';
+    return;
+  }
+  for (const auto& c : checks)
+    std::cout << "  " << (c["ok"].get<bool>() ? "ok      " : "MISMATCH") << "  "
+              << c["what"].get<std::string>() << "  stored " << c["stored"].get<std::string>()
+              << " computed " << c["computed"].get<std::string>() << '\n';
+}
+
+nlohmann::json sections_json(const map::MapPackage& m) {
   nlohmann::json sections = nlohmann::json::array();
   for (const auto& s : m.sections())
     sections.push_back({{"name", s.name},
@@ -74,18 +69,28 @@ int run_inspect(const InspectOptions& o) {
                         {"offset", s.offset},
                         {"bytes", s.size},
                         {"crc32c", hex(s.crc)}});
-  if (o.json) {
-    nlohmann::json j{{"file", o.map},
-                     {"format_version", m.format_version()},
-                     {"version_id", m.version_hex()},
-                     {"file_bytes", m.file_size()},
-                     {"load_seconds", load_s},
-                     {"header", h},
-                     {"sections", sections}};
-    if (o.verify) j["checksums"] = checks, j["verified"] = true;
-    std::cout << j.dump(2) << '\n';
-    return ok;
+  return sections;
+}
+
+// The measured surface (spacing and noise) the package records.
+void print_surface(const nlohmann::json& h) {
+  if (!h.contains("build") || !h["build"].contains("surface")) {
+    std::cout << "  noise       not recorded (packed before adit-map measured it): the "
+                 "Localizer measures it at load; re-pack to record it\n";
+    return;
   }
+  const auto& sf = h["build"]["surface"];
+  auto mm = [&](const char* k) { return fixed(1e3 * sf.value(k, 0.0), 1) + " mm"; };
+  std::cout << "  spacing     input " << mm("input_spacing_m") << " median, "
+            << mm("input_spacing_p90_m") << " p90; at " << fixed(sf.value("cell", 0.0), 2)
+            << " m cells " << mm("spacing_m") << "\n"
+            << "  noise       " << mm("noise_m") << " (robust sigma about local planes of "
+            << fixed(sf.value("radius_m", 0.0), 2) << " m; |r| p90 " << mm("noise_p90_m") << ", "
+            << sf.value("noise_samples", 0) << " samples)\n";
+}
+
+void print_text(const InspectOptions& o, const map::MapPackage& m, const nlohmann::json& h,
+                double load_s, std::size_t checks) {
   std::cout << o.map << '\n'
             << "  format      adit-map version " << m.format_version() << ", map version "
             << m.version_hex() << ", " << m.file_size() << " bytes\n"
@@ -110,19 +115,7 @@ int run_inspect(const InspectOptions& o) {
     std::cout << " (" << h["feature_index"]["search"].get<std::string>() << ", "
               << h["feature_index"]["trees"] << " trees)";
   std::cout << '\n';
-  if (h.contains("build") && h["build"].contains("surface")) {
-    const auto& sf = h["build"]["surface"];
-    auto mm = [&](const char* k) { return fixed(1e3 * sf.value(k, 0.0), 1) + " mm"; };
-    std::cout << "  spacing     input " << mm("input_spacing_m") << " median, "
-              << mm("input_spacing_p90_m") << " p90; at " << fixed(sf.value("cell", 0.0), 2)
-              << " m cells " << mm("spacing_m") << "\n"
-              << "  noise       " << mm("noise_m") << " (robust sigma about local planes of "
-              << fixed(sf.value("radius_m", 0.0), 2) << " m; |r| p90 " << mm("noise_p90_m") << ", "
-              << sf.value("noise_samples", 0) << " samples)\n";
-  } else {
-    std::cout << "  noise       not recorded (packed before adit-map measured it): the "
-                 "Localizer measures it at load; re-pack to record it\n";
-  }
+  print_surface(h);
   std::cout << "  zones       " << m.zones().size();
   for (const auto& z : m.zones()) std::cout << "  '" << z.name << "'";
   std::cout << "\n  build       " << h["build"].dump() << '\n'
@@ -138,7 +131,39 @@ int run_inspect(const InspectOptions& o) {
   }
   std::cout << "  load time   " << fixed(load_s * 1e3, 1)
             << " ms (checksums, octree, point index, FPFH index)\n";
-  if (o.verify) std::cout << "  verified    all " << checks.size() << " checksums match\n";
+  if (o.verify) std::cout << "  verified    all " << checks << " checksums match\n";
+}
+
+int run_inspect(const InspectOptions& o) {
+  // Verify first, so that a damaged file gets the full list of failed checksums.
+  nlohmann::json checks = nlohmann::json::array();
+  if (o.verify) {
+    bool all_ok = true;
+    checks = verify_checksums(o.map, all_ok);
+    if (!all_ok) {
+      print_failed_checks(o, checks);
+      std::cerr << "adit-map inspect: " << o.map << ": checksum verification failed\n";
+      return failure;
+    }
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const map::MapPackage m(o.map);
+  const double load_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const nlohmann::json h = nlohmann::json::parse(m.header_json());
+  if (!o.json) {
+    print_text(o, m, h, load_s, checks.size());
+    return ok;
+  }
+  nlohmann::json j{{"file", o.map},
+                   {"format_version", m.format_version()},
+                   {"version_id", m.version_hex()},
+                   {"file_bytes", m.file_size()},
+                   {"load_seconds", load_s},
+                   {"header", h},
+                   {"sections", sections_json(m)}};
+  if (o.verify) j["checksums"] = checks, j["verified"] = true;
+  std::cout << j.dump(2) << '\n';
   return ok;
 }
 
