@@ -55,27 +55,9 @@ BuildResult run_build(const fs::path& frames_dir, const fs::path& imu_csv,
   return r;
 }
 
-std::string build_report_json(const BuildResult& r) {
-  const MappingResult& m = r.mapping;
-  ordered_json j;
-  j["format"] = "adit-build-report";
-  j["version"] = 1;
-  j["frame"] = "mapping: the first frame's sensor frame (x forward, y left, z up), metres";
-  j["frames"] = m.frames.size();
-  j["imu"] = r.imu;
-  j["time_source"] = r.time_source;
-  j["distance_m"] = path_length(m.frames);
-  j["acquisition_seconds"] = r.acquisition_seconds;
-  j["wall_seconds"] = r.wall_seconds;
-  j["wall_over_acquisition"] =
-      r.acquisition_seconds > 0 ? r.wall_seconds / r.acquisition_seconds : 0.0;
-  j["odometry_seconds"] = m.odometry_seconds;
-  j["backend_seconds"] = m.backend_seconds;
-  j["read_seconds"] = r.read_seconds;
-  j["map_points"] = r.map.size();
-  j["map"] = {{"voxels", m.map.voxels},
-              {"single_view_removed", m.map.single_view_removed},
-              {"isolated_removed", m.map.isolated_removed}};
+namespace {
+
+ordered_json keyframes_json(const MappingResult& m) {
   ordered_json kfs = ordered_json::array();
   for (std::size_t k = 0; k < m.keyframes.size(); ++k) {
     const auto& kf = m.keyframes[k];
@@ -88,11 +70,10 @@ std::string build_report_json(const BuildResult& r) {
                    {"odometry", vec(m.odometry_poses[k].translation())},
                    {"optimized", vec(m.optimized_poses[k].translation())}});
   }
-  j["keyframe_count"] = m.keyframes.size();
-  j["floor_planes"] = m.floors_found;
-  j["floor_constraints"] = m.floor_constraints;
-  j["gravity_priors"] = m.gravity_priors;
-  j["survey_anchors"] = m.anchors;
+  return kfs;
+}
+
+ordered_json loops_json(const MappingResult& m) {
   std::size_t accepted = 0;
   ordered_json acc = ordered_json::array(), rej = ordered_json::array();
   for (const auto& l : m.loops) {
@@ -118,26 +99,31 @@ std::string build_report_json(const BuildResult& r) {
       rej.push_back(e);
     }
   }
-  j["loop_closures"] = {{"accepted_count", accepted},
-                        {"rejected_count", m.loops.size() - accepted},
-                        {"loop_error_before_m", m.loop_error_before_m},
-                        {"loop_error_after_m", m.loop_error_after_m},
-                        {"loop_error_before_max_m", m.loop_error_before_max_m},
-                        {"loop_error_after_max_m", m.loop_error_after_max_m},
-                        {"accepted", acc},
-                        {"rejected", rej}};
-  const PoseGraphResult& g = m.graph;
-  j["pose_graph"] = {{"converged", g.converged},
-                     {"iterations", g.iterations},
-                     {"initial_cost", g.initial_cost},
-                     {"final_cost", g.final_cost},
-                     {"rms_whitened_residual",
-                      {{"odometry", g.odometry_rms},
-                       {"loop", g.loop_rms},
-                       {"floor", g.floor_rms},
-                       {"gravity", g.gravity_rms},
-                       {"anchor", g.anchor_rms}}},
-                     {"message", g.message}};
+  return {{"accepted_count", accepted},
+          {"rejected_count", m.loops.size() - accepted},
+          {"loop_error_before_m", m.loop_error_before_m},
+          {"loop_error_after_m", m.loop_error_after_m},
+          {"loop_error_before_max_m", m.loop_error_before_max_m},
+          {"loop_error_after_max_m", m.loop_error_after_max_m},
+          {"accepted", acc},
+          {"rejected", rej}};
+}
+
+ordered_json pose_graph_json(const PoseGraphResult& g) {
+  return {{"converged", g.converged},
+          {"iterations", g.iterations},
+          {"initial_cost", g.initial_cost},
+          {"final_cost", g.final_cost},
+          {"rms_whitened_residual",
+           {{"odometry", g.odometry_rms},
+            {"loop", g.loop_rms},
+            {"floor", g.floor_rms},
+            {"gravity", g.gravity_rms},
+            {"anchor", g.anchor_rms}}},
+          {"message", g.message}};
+}
+
+ordered_json stretches_json(const MappingResult& m) {
   ordered_json st = ordered_json::array();
   for (const auto& s : m.stretches) {
     ordered_json axes = ordered_json::array();
@@ -149,8 +135,41 @@ std::string build_report_json(const BuildResult& r) {
                   {"length_m", s.length_m},
                   {"weak_axes", axes}});
   }
-  j["degenerate_stretches"] = st;
-  j["keyframes"] = kfs;
+  return st;
+}
+
+}  // namespace
+
+std::string build_report_json(const BuildResult& r) {
+  const MappingResult& m = r.mapping;
+  ordered_json j;
+  j["format"] = "adit-build-report";
+  j["version"] = 1;
+  j["frame"] = "mapping: the first frame's sensor frame (x forward, y left, z up), metres";
+  j["frames"] = m.frames.size();
+  j["imu"] = r.imu;
+  j["time_source"] = r.time_source;
+  j["distance_m"] = path_length(m.frames);
+  j["acquisition_seconds"] = r.acquisition_seconds;
+  j["wall_seconds"] = r.wall_seconds;
+  j["wall_over_acquisition"] =
+      r.acquisition_seconds > 0 ? r.wall_seconds / r.acquisition_seconds : 0.0;
+  j["odometry_seconds"] = m.odometry_seconds;
+  j["backend_seconds"] = m.backend_seconds;
+  j["read_seconds"] = r.read_seconds;
+  j["map_points"] = r.map.size();
+  j["map"] = {{"voxels", m.map.voxels},
+              {"single_view_removed", m.map.single_view_removed},
+              {"isolated_removed", m.map.isolated_removed}};
+  j["keyframe_count"] = m.keyframes.size();
+  j["floor_planes"] = m.floors_found;
+  j["floor_constraints"] = m.floor_constraints;
+  j["gravity_priors"] = m.gravity_priors;
+  j["survey_anchors"] = m.anchors;
+  j["loop_closures"] = loops_json(m);
+  j["pose_graph"] = pose_graph_json(m.graph);
+  j["degenerate_stretches"] = stretches_json(m);
+  j["keyframes"] = keyframes_json(m);
   return j.dump(2);
 }
 
