@@ -129,6 +129,26 @@ std::optional<Response> Handler::check_header(const RequestHeader& header) const
   return res;
 }
 
+namespace {
+
+// A route answers one method; any other is a 405 naming it.
+void require_method(const Request& req, http::verb verb, const std::string& path) {
+  if (req.method() == verb) return;
+  throw HttpError(http::status::method_not_allowed,
+                  std::string(req.method_string()) + " is not allowed on " + path + "; use " +
+                      std::string(http::to_string(verb)),
+                  json{{"allow", std::string(http::to_string(verb))}});
+}
+
+// /v1/maps/NAME/TAIL: NAME, and TAIL with its slash ("" for the map itself).
+std::pair<std::string, std::string> map_path(const std::string& p) {
+  const std::string rest = p.substr(9);
+  const auto slash = rest.find('/');
+  return {rest.substr(0, slash), slash == std::string::npos ? "" : rest.substr(slash)};
+}
+
+}  // namespace
+
 Routed Handler::route(Request&& req) const {
   Routed out;
   out.version = req.version();
@@ -142,85 +162,12 @@ Routed Handler::route(Request&& req) const {
     }
     const Target target = parse_target(req.target());
     out.target = target.path;
-    const auto only = [&](http::verb verb) {
-      if (req.method() == verb) return;
-      throw HttpError(http::status::method_not_allowed,
-                      std::string(req.method_string()) + " is not allowed on " + target.path +
-                          "; use " + std::string(http::to_string(verb)),
-                      json{{"allow", std::string(http::to_string(verb))}});
-    };
-    const auto ok = [&](const json& body) {
-      return json_response(http::status::ok, body, out.version, out.keep_alive);
-    };
     const std::string& p = target.path;
-    if (p == "/healthz") {
-      only(http::verb::get);
-      out.response = ok(json{{"status", "ok"}});
-    } else if (p == "/readyz") {
-      only(http::verb::get);
-      if (maps_.size() == 0) {
-        throw HttpError(http::status::service_unavailable, "no map is loaded");
-      }
-      json names = json::array();
-      for (const auto* m : maps_.all()) names.push_back(m->name);
-      out.response = ok(json{{"status", "ready"}, {"maps", names}});
-    } else if (p == "/metrics") {
-      only(http::verb::get);
-      Response res{http::status::ok, out.version};
-      res.set(http::field::server, kServerName);
-      res.set(http::field::content_type, "text/plain; version=0.0.4; charset=utf-8");
-      res.keep_alive(out.keep_alive);
-      res.body() = metrics_.render();
-      res.prepare_payload();
-      out.response = std::move(res);
-    } else if (p == "/openapi.json") {
-      only(http::verb::get);
-      out.response = ok(openapi_document());
-    } else if (ViewerAssets::handles(p)) {
-      only(http::verb::get);
-      out.response = viewer_.serve(p, out.version, out.keep_alive);
-    } else if (p == "/v1/decode") {
-      only(http::verb::post);
-      out.job = decode_job(std::move(req), target, config_.cloud);
-    } else if (p == "/v1/maps" || p == "/v1/maps/") {
-      only(http::verb::get);
-      json list = json::array();
-      for (const auto* m : maps_.all()) list.push_back(map_summary(*m));
-      out.response = ok(json{{"maps", list}});
-    } else if (p.rfind("/v1/maps/", 0) == 0) {
-      std::string rest = p.substr(9);
-      const auto slash = rest.find('/');
-      const std::string name = rest.substr(0, slash);
-      const std::string tail = slash == std::string::npos ? "" : rest.substr(slash);
-      if (tail != "" && tail != "/localize" && tail != "/cloud" && tail != "/provenance") {
-        throw HttpError(http::status::not_found, "no route " + p);
-      }
-      map = maps_.find(name);
-      if (map == nullptr) {
-        std::string known;
-        for (const auto* m : maps_.all()) known += (known.empty() ? "" : ", ") + m->name;
-        throw HttpError(http::status::not_found, "no map named '" + name + "' (maps: " +
-                                                     (known.empty() ? "none" : known) + ")");
-      }
-      if (tail.empty()) {
-        only(http::verb::get);
-        out.response = ok(map_summary(*map));
-        name_map(*out.response, map);
-      } else if (tail == "/cloud") {
-        only(http::verb::get);
-        out.response = map_cloud_response(*map, target, config_.cloud, out.version, out.keep_alive);
-        name_map(*out.response, map);
-      } else if (tail == "/provenance") {
-        only(http::verb::get);
-        out.response = ok(provenance_json(*map));
-        name_map(*out.response, map);
-      } else {
-        only(http::verb::post);
-        return localize(std::move(req), *map, target);
-      }
-    } else {
-      throw HttpError(http::status::not_found, "no route " + p + "; see /openapi.json");
+    if (p.rfind("/v1/maps/", 0) == 0 && p != "/v1/maps/") {
+      map = &named_map(p);
+      return route_map(std::move(req), *map, target, out);
     }
+    route_service(std::move(req), target, out);
   } catch (const HttpError& e) {
     out.response = problem(e, out.target, out.version, out.keep_alive, map);
     if (e.status() == http::status::method_not_allowed && e.extra().contains("allow")) {
@@ -228,6 +175,90 @@ Routed Handler::route(Request&& req) const {
     }
   }
   return out;
+}
+
+// The routes that name no map: health, readiness, metrics, the API document, the viewer,
+// decoding an upload and the list of maps.
+void Handler::route_service(Request&& req, const Target& target, Routed& out) const {
+  const std::string& p = target.path;
+  const auto ok = [&](const json& body) {
+    return json_response(http::status::ok, body, out.version, out.keep_alive);
+  };
+  if (p == "/healthz") {
+    require_method(req, http::verb::get, p);
+    out.response = ok(json{{"status", "ok"}});
+  } else if (p == "/readyz") {
+    require_method(req, http::verb::get, p);
+    if (maps_.size() == 0) {
+      throw HttpError(http::status::service_unavailable, "no map is loaded");
+    }
+    json names = json::array();
+    for (const auto* m : maps_.all()) names.push_back(m->name);
+    out.response = ok(json{{"status", "ready"}, {"maps", names}});
+  } else if (p == "/metrics") {
+    require_method(req, http::verb::get, p);
+    Response res{http::status::ok, out.version};
+    res.set(http::field::server, kServerName);
+    res.set(http::field::content_type, "text/plain; version=0.0.4; charset=utf-8");
+    res.keep_alive(out.keep_alive);
+    res.body() = metrics_.render();
+    res.prepare_payload();
+    out.response = std::move(res);
+  } else if (p == "/openapi.json") {
+    require_method(req, http::verb::get, p);
+    out.response = ok(openapi_document());
+  } else if (ViewerAssets::handles(p)) {
+    require_method(req, http::verb::get, p);
+    out.response = viewer_.serve(p, out.version, out.keep_alive);
+  } else if (p == "/v1/decode") {
+    require_method(req, http::verb::post, p);
+    out.job = decode_job(std::move(req), target, config_.cloud);
+  } else if (p == "/v1/maps" || p == "/v1/maps/") {
+    require_method(req, http::verb::get, p);
+    json list = json::array();
+    for (const auto* m : maps_.all()) list.push_back(map_summary(*m));
+    out.response = ok(json{{"maps", list}});
+  } else {
+    throw HttpError(http::status::not_found, "no route " + p + "; see /openapi.json");
+  }
+}
+
+// The map a /v1/maps/NAME[/...] path names; 404 for a route under it that does not exist or
+// a name that is not loaded.
+const MapEntry& Handler::named_map(const std::string& p) const {
+  const auto [name, tail] = map_path(p);
+  if (tail != "" && tail != "/localize" && tail != "/cloud" && tail != "/provenance") {
+    throw HttpError(http::status::not_found, "no route " + p);
+  }
+  const MapEntry* map = maps_.find(name);
+  if (map == nullptr) {
+    std::string known;
+    for (const auto* m : maps_.all()) known += (known.empty() ? "" : ", ") + m->name;
+    throw HttpError(http::status::not_found,
+                    "no map named '" + name + "' (maps: " + (known.empty() ? "none" : known) + ")");
+  }
+  return *map;
+}
+
+// /v1/maps/NAME: its summary, its cloud, its provenance, or a localization against it.
+Routed Handler::route_map(Request&& req, const MapEntry& map, const Target& target,
+                          Routed& out) const {
+  const std::string& p = target.path;
+  const std::string tail = map_path(p).second;
+  if (tail == "/localize") {
+    require_method(req, http::verb::post, p);
+    return localize(std::move(req), map, target);
+  }
+  require_method(req, http::verb::get, p);
+  if (tail.empty())
+    out.response = json_response(http::status::ok, map_summary(map), out.version, out.keep_alive);
+  else if (tail == "/cloud")
+    out.response = map_cloud_response(map, target, config_.cloud, out.version, out.keep_alive);
+  else
+    out.response =
+        json_response(http::status::ok, provenance_json(map), out.version, out.keep_alive);
+  name_map(*out.response, &map);
+  return std::move(out);
 }
 
 Routed Handler::localize(Request&& req, const MapEntry& map, const Target& target) const {

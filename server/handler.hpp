@@ -57,6 +57,9 @@ class Handler {
   Response handle(Request&& request) const;
 
  private:
+  void route_service(Request&& request, const Target& target, Routed& out) const;
+  const MapEntry& named_map(const std::string& path) const;
+  Routed route_map(Request&& request, const MapEntry& map, const Target& target, Routed& out) const;
   Routed localize(Request&& request, const MapEntry& map, const Target& target) const;
   bool authorized(const RequestHeader& header) const;
 
