@@ -261,6 +261,58 @@ Routed Handler::route_map(Request&& req, const MapEntry& map, const Target& targ
   return std::move(out);
 }
 
+namespace {
+
+// The multipart boundary of a localize request ("" for a bare scan file); 415 for any other
+// content type.
+std::string upload_boundary(const std::string& content_type) {
+  std::string base = content_type.substr(0, content_type.find(';'));
+  for (auto& c : base) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  while (!base.empty() && base.back() == ' ') base.pop_back();
+  if (base == "multipart/form-data") {
+    try {
+      return multipart_boundary(content_type);
+    } catch (const MultipartError& e) {
+      throw HttpError(http::status::bad_request, e.what());
+    }
+  }
+  if (!base.empty() && base != "application/octet-stream") {
+    throw HttpError(http::status::unsupported_media_type,
+                    "Content-Type '" + content_type +
+                        "' is not accepted: send the scan file as application/octet-stream, or "
+                        "multipart/form-data with parts scan, trajectory, options");
+  }
+  return "";
+}
+
+io::ReadResult decode_scan(const Upload& up, const std::optional<io::Format>& format) {
+  try {
+    return io::read_cloud(std::as_bytes(std::span(up.scan.data(), up.scan.size())), up.scan_name,
+                          format);
+  } catch (const io::UnsupportedFormat& e) {
+    throw HttpError(http::status::unsupported_media_type, e.what());
+  } catch (const io::ReadError& e) {
+    throw HttpError(http::status::unsupported_media_type,
+                    std::string(e.what()) + " (send LAS 1.2-1.4, PLY, PCD or XYZ text)");
+  }
+}
+
+Trajectory decode_trajectory(const Upload& up) {
+  if (!up.has_trajectory) return {};
+  Trajectory trajectory;
+  try {
+    trajectory = io::parse_tum(up.trajectory, "trajectory");
+  } catch (const io::ReadError& e) {
+    throw HttpError(http::status::bad_request, e.what());
+  }
+  if (trajectory.empty()) {
+    throw HttpError(http::status::bad_request, "trajectory: no poses in the TUM text");
+  }
+  return trajectory;
+}
+
+}  // namespace
+
 Routed Handler::localize(Request&& req, const MapEntry& map, const Target& target) const {
   Routed out;
   out.version = req.version();
@@ -269,23 +321,7 @@ Routed Handler::localize(Request&& req, const MapEntry& map, const Target& targe
   out.map = &map;
   auto lr = std::make_shared<LocalizeRequest>();
   apply_query(target.query, *lr);
-  std::string boundary;
-  const std::string content_type = std::string(req[http::field::content_type]);
-  std::string base = content_type.substr(0, content_type.find(';'));
-  for (auto& c : base) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  while (!base.empty() && base.back() == ' ') base.pop_back();
-  if (base == "multipart/form-data") {
-    try {
-      boundary = multipart_boundary(content_type);
-    } catch (const MultipartError& e) {
-      throw HttpError(http::status::bad_request, e.what());
-    }
-  } else if (!base.empty() && base != "application/octet-stream") {
-    throw HttpError(http::status::unsupported_media_type,
-                    "Content-Type '" + content_type +
-                        "' is not accepted: send the scan file as application/octet-stream, or "
-                        "multipart/form-data with parts scan, trajectory, options");
-  }
+  const std::string boundary = upload_boundary(std::string(req[http::field::content_type]));
   if (req.body().empty()) {
     throw HttpError(http::status::bad_request,
                     "the request body is empty: send the scan file (LAS, PLY, PCD or XYZ)");
@@ -303,33 +339,11 @@ Routed Handler::localize(Request&& req, const MapEntry& map, const Target& targe
       const auto& body = request->body();
       const std::string_view bytes(body.data(), body.size());
       Upload up;
-      if (boundary.empty()) {
-        up.scan = bytes;
-      } else {
-        up = split_multipart(bytes, boundary, *lr);
-      }
+      up.scan = bytes;
+      if (!boundary.empty()) up = split_multipart(bytes, boundary, *lr);
       const auto t_decode = Clock::now();
-      io::ReadResult read;
-      try {
-        read = io::read_cloud(std::as_bytes(std::span(up.scan.data(), up.scan.size())),
-                              up.scan_name, lr->format);
-      } catch (const io::UnsupportedFormat& e) {
-        throw HttpError(http::status::unsupported_media_type, e.what());
-      } catch (const io::ReadError& e) {
-        throw HttpError(http::status::unsupported_media_type,
-                        std::string(e.what()) + " (send LAS 1.2-1.4, PLY, PCD or XYZ text)");
-      }
-      Trajectory trajectory;
-      if (up.has_trajectory) {
-        try {
-          trajectory = io::parse_tum(up.trajectory, "trajectory");
-        } catch (const io::ReadError& e) {
-          throw HttpError(http::status::bad_request, e.what());
-        }
-        if (trajectory.empty()) {
-          throw HttpError(http::status::bad_request, "trajectory: no poses in the TUM text");
-        }
-      }
+      const io::ReadResult read = decode_scan(up, lr->format);
+      const Trajectory trajectory = decode_trajectory(up);
       const double decode_ms = ms_since(t_decode);
       localize::LocalizationResult result;
       try {
