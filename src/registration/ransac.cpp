@@ -301,23 +301,11 @@ void check(const Points& source, const PointIndex& target, const Correspondences
       throw std::invalid_argument("ransac: source point " + std::to_string(i) + " is not finite");
 }
 
-}  // namespace
-
-bool distinct(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, const RansacConfig& cfg) {
-  const Eigen::Isometry3d d = a.inverse() * b;
-  const double angle = Eigen::AngleAxisd(d.linear()).angle() * 180.0 / std::numbers::pi;
-  return (a.translation() - b.translation()).norm() > cfg.distinct_translation ||
-         angle > cfg.distinct_rotation_deg;
-}
-
-RansacResult ransac(const Points& source, const PointIndex& target,
-                    const Correspondences& correspondences, const RansacConfig& config) {
-  check(source, target, correspondences, config);
-  RansacResult result;
-  const int k = config.model == RansacModel::gravity_4dof ? 2 : config.sample_size;
+// The correspondences' endpoints, as columns and as coordinate arrays.
+Problem make_problem(const Points& source, const PointIndex& target,
+                     const Correspondences& correspondences) {
   Problem P;
   P.n = static_cast<int>(correspondences.size());
-  if (P.n < k) return result;
   P.src.resize(3, P.n);
   P.dst.resize(3, P.n);
   for (int i = 0; i < P.n; ++i) {
@@ -334,92 +322,138 @@ RansacResult ransac(const Points& source, const PointIndex& target,
       P.dst_xyz[c][static_cast<std::size_t>(i)] = P.dst(c, i);
     }
   }
+  return P;
+}
 
-  const Points validation_points = evenly_spaced(source, config.max_validation_points);
-
+// What a search keeps between rounds.
+struct Search {
   std::vector<RansacCandidate> kept;
   std::vector<Eigen::Isometry3d> validated;
   int best_inliers = 0;
-  long long needed = config.max_iterations;
+  long long needed = 0;
   long long block = 0;
-  RansacStats& st = result.stats;
-  while (st.iterations < needed && st.validations < config.max_validations) {
-    // One round: blocks drawn independently, merged in block order.
-    std::vector<BlockOut> outs;
-    std::vector<int> sizes;
-    long long planned = st.iterations;
-    while (static_cast<int>(sizes.size()) < kBlocksPerRound && planned < needed) {
-      sizes.push_back(static_cast<int>(std::min<long long>(kBlock, needed - planned)));
-      planned += sizes.back();
-    }
-    outs.resize(sizes.size());
-    const int threshold = std::max(
-        config.min_inliers, static_cast<int>(std::ceil(config.candidate_ratio * best_inliers)));
-    detail::parallel_chunks(static_cast<int>(sizes.size()), config.num_threads, [&](int b) {
-      run_block(block + b, sizes[static_cast<std::size_t>(b)], P, config, threshold,
-                outs[static_cast<std::size_t>(b)]);
-    });
-    block += static_cast<long long>(sizes.size());
-    st.iterations = planned;
-    std::vector<Candidate> cands;
-    for (const auto& o : outs) {
-      st.rejected_degenerate += o.degenerate;
-      st.rejected_edge_length += o.edge;
-      st.rejected_inliers += o.few;
-      best_inliers = std::max(best_inliers, o.best_inliers);
-      cands.insert(cands.end(), o.candidates.begin(), o.candidates.end());
-    }
-    std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) {
-      return a.inliers > b.inliers || (a.inliers == b.inliers && a.order < b.order);
-    });
-    // Select (sequentially, cheaply), then validate the selection in parallel.
-    const int round_threshold = std::max(
-        config.min_inliers, static_cast<int>(std::ceil(config.candidate_ratio * best_inliers)));
-    std::vector<RansacCandidate> chosen;
-    for (const auto& c : cands) {
-      if (c.inliers < round_threshold) {
-        ++st.rejected_inliers;
-        continue;
-      }
-      const bool dup = std::any_of(validated.begin(), validated.end(),
-                                   [&](const auto& v) { return !distinct(v, c.T, config); });
-      if (dup) {
-        ++st.duplicates;
-        continue;
-      }
-      if (st.validations + static_cast<long long>(chosen.size()) >= config.max_validations) break;
-      RansacCandidate h;
-      h.T_target_source = c.T;
-      h.correspondence_inliers = c.inliers;
-      h.inlier_ratio = static_cast<double>(c.inliers) / P.n;
-      chosen.push_back(h);
-      validated.push_back(c.T);
-    }
-    // What a hypothesis must reach to enter a full `kept`: the worst kept one's fitness.
-    const double bar =
-        static_cast<int>(kept.size()) >= config.num_hypotheses && config.preemptive_points > 0
-            ? kept.back().fitness
-            : 0.0;
-    std::vector<char> preempted(chosen.size(), 0);
-    detail::parallel_chunks(static_cast<int>(chosen.size()), config.num_threads, [&](int i) {
-      RansacCandidate& h = chosen[static_cast<std::size_t>(i)];
-      h.T_target_source = refine(P, h.T_target_source, config);
-      const float d2 = static_cast<float>(config.inlier_distance * config.inlier_distance);
-      h.correspondence_inliers = count_inliers(P, h.T_target_source, d2);
-      h.inlier_ratio = static_cast<double>(h.correspondence_inliers) / P.n;
-      preempted[static_cast<std::size_t>(i)] =
-          validate(validation_points, target, config, bar, chosen[static_cast<std::size_t>(i)]);
-    });
-    st.validations += static_cast<long long>(chosen.size());
-    st.preempted += std::count(preempted.begin(), preempted.end(), 1);
-    for (const auto& h : chosen) insert_distinct(kept, h, config);
-    if (!kept.empty())
-      needed = std::max<long long>(required_iterations(kept.front().inlier_ratio, k,
-                                                       config.confidence, config.max_iterations),
-                                   std::min(config.min_iterations, config.max_iterations));
+  RansacStats stats;
+};
+
+// One round: blocks of samples drawn independently (in parallel), merged in block order; the
+// candidates, most inliers first.
+std::vector<Candidate> draw_round(const Problem& P, const RansacConfig& config, Search& s) {
+  RansacStats& st = s.stats;
+  std::vector<BlockOut> outs;
+  std::vector<int> sizes;
+  long long planned = st.iterations;
+  while (static_cast<int>(sizes.size()) < kBlocksPerRound && planned < s.needed) {
+    sizes.push_back(static_cast<int>(std::min<long long>(kBlock, s.needed - planned)));
+    planned += sizes.back();
   }
-  st.required_iterations = needed;
-  result.hypotheses = std::move(kept);
+  outs.resize(sizes.size());
+  const int threshold = std::max(
+      config.min_inliers, static_cast<int>(std::ceil(config.candidate_ratio * s.best_inliers)));
+  detail::parallel_chunks(static_cast<int>(sizes.size()), config.num_threads, [&](int b) {
+    run_block(s.block + b, sizes[static_cast<std::size_t>(b)], P, config, threshold,
+              outs[static_cast<std::size_t>(b)]);
+  });
+  s.block += static_cast<long long>(sizes.size());
+  st.iterations = planned;
+  std::vector<Candidate> cands;
+  for (const auto& o : outs) {
+    st.rejected_degenerate += o.degenerate;
+    st.rejected_edge_length += o.edge;
+    st.rejected_inliers += o.few;
+    s.best_inliers = std::max(s.best_inliers, o.best_inliers);
+    cands.insert(cands.end(), o.candidates.begin(), o.candidates.end());
+  }
+  std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) {
+    return a.inliers > b.inliers || (a.inliers == b.inliers && a.order < b.order);
+  });
+  return cands;
+}
+
+// The candidates worth validating (sequentially, cheaply): enough inliers for the round,
+// distinct from every pose validated so far, within the validation budget.
+std::vector<RansacCandidate> select_round(const std::vector<Candidate>& cands, const Problem& P,
+                                          const RansacConfig& config, Search& s) {
+  RansacStats& st = s.stats;
+  const int round_threshold = std::max(
+      config.min_inliers, static_cast<int>(std::ceil(config.candidate_ratio * s.best_inliers)));
+  std::vector<RansacCandidate> chosen;
+  for (const auto& c : cands) {
+    if (c.inliers < round_threshold) {
+      ++st.rejected_inliers;
+      continue;
+    }
+    const bool dup = std::any_of(s.validated.begin(), s.validated.end(),
+                                 [&](const auto& v) { return !distinct(v, c.T, config); });
+    if (dup) {
+      ++st.duplicates;
+      continue;
+    }
+    if (st.validations + static_cast<long long>(chosen.size()) >= config.max_validations) break;
+    RansacCandidate h;
+    h.T_target_source = c.T;
+    h.correspondence_inliers = c.inliers;
+    h.inlier_ratio = static_cast<double>(c.inliers) / P.n;
+    chosen.push_back(h);
+    s.validated.push_back(c.T);
+  }
+  return chosen;
+}
+
+// Each chosen pose refined on its correspondences and validated (in parallel), then kept
+// among the best distinct ones.
+void validate_round(std::vector<RansacCandidate>& chosen, const Problem& P,
+                    const Points& validation_points, const PointIndex& target,
+                    const RansacConfig& config, Search& s) {
+  // What a hypothesis must reach to enter a full `kept`: the worst kept one's fitness.
+  const double bar =
+      static_cast<int>(s.kept.size()) >= config.num_hypotheses && config.preemptive_points > 0
+          ? s.kept.back().fitness
+          : 0.0;
+  std::vector<char> preempted(chosen.size(), 0);
+  detail::parallel_chunks(static_cast<int>(chosen.size()), config.num_threads, [&](int i) {
+    RansacCandidate& h = chosen[static_cast<std::size_t>(i)];
+    h.T_target_source = refine(P, h.T_target_source, config);
+    const float d2 = static_cast<float>(config.inlier_distance * config.inlier_distance);
+    h.correspondence_inliers = count_inliers(P, h.T_target_source, d2);
+    h.inlier_ratio = static_cast<double>(h.correspondence_inliers) / P.n;
+    preempted[static_cast<std::size_t>(i)] = validate(validation_points, target, config, bar, h);
+  });
+  s.stats.validations += static_cast<long long>(chosen.size());
+  s.stats.preempted += std::count(preempted.begin(), preempted.end(), 1);
+  for (const auto& h : chosen) insert_distinct(s.kept, h, config);
+}
+
+}  // namespace
+
+bool distinct(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, const RansacConfig& cfg) {
+  const Eigen::Isometry3d d = a.inverse() * b;
+  const double angle = Eigen::AngleAxisd(d.linear()).angle() * 180.0 / std::numbers::pi;
+  return (a.translation() - b.translation()).norm() > cfg.distinct_translation ||
+         angle > cfg.distinct_rotation_deg;
+}
+
+RansacResult ransac(const Points& source, const PointIndex& target,
+                    const Correspondences& correspondences, const RansacConfig& config) {
+  check(source, target, correspondences, config);
+  RansacResult result;
+  const int k = config.model == RansacModel::gravity_4dof ? 2 : config.sample_size;
+  if (static_cast<int>(correspondences.size()) < k) return result;
+  const Problem P = make_problem(source, target, correspondences);
+  const Points validation_points = evenly_spaced(source, config.max_validation_points);
+  Search s;
+  s.needed = config.max_iterations;
+  while (s.stats.iterations < s.needed && s.stats.validations < config.max_validations) {
+    const std::vector<Candidate> cands = draw_round(P, config, s);
+    std::vector<RansacCandidate> chosen = select_round(cands, P, config, s);
+    validate_round(chosen, P, validation_points, target, config, s);
+    if (!s.kept.empty())
+      s.needed = std::max<long long>(required_iterations(s.kept.front().inlier_ratio, k,
+                                                         config.confidence, config.max_iterations),
+                                     std::min(config.min_iterations, config.max_iterations));
+  }
+  s.stats.required_iterations = s.needed;
+  result.stats = s.stats;
+  result.hypotheses = std::move(s.kept);
   return result;
 }
 
