@@ -173,8 +173,11 @@ Similarity fit_similarity(const Vectors& map, const Vectors& grid,
   return T;
 }
 
-GeorefResult fit_georef(const std::vector<ControlPoint>& points, const Crs& crs,
-                        const GeorefConfig& c) {
+namespace {
+
+// The control points that enter the fit (check points do not); refuses duplicate ids,
+// non-finite coordinates and fewer than three.
+std::vector<std::size_t> fit_points(const std::vector<ControlPoint>& points) {
   std::set<std::string> ids;
   std::vector<std::size_t> active;
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -187,41 +190,46 @@ GeorefResult fit_georef(const std::vector<ControlPoint>& points, const Crs& crs,
   if (active.size() < 3)
     throw GeorefError("need at least 3 control points (not counting check points), got " +
                       std::to_string(active.size()));
-  const auto gather = [&](const std::vector<std::size_t>& idx, Vectors& m, Vectors& g) {
-    m.clear();
-    g.clear();
-    for (const auto i : idx) {
-      m.push_back(points[i].map);
-      g.push_back(points[i].grid);
-    }
-  };
-  Vectors m, g;
-  gather(active, m, g);
-  check_geometry(m, g, c);
+  return active;
+}
 
-  GeorefResult res;
-  res.model = c.model;
-  res.site_grid = centroid(g);
-  res.site_point_scale = crs.point_scale(res.site_grid);
-  res.site_elevation_factor = crs.elevation_factor(res.site_grid);
-  res.site_combined_factor = res.site_point_scale * res.site_elevation_factor;
+void gather(const std::vector<ControlPoint>& points, const std::vector<std::size_t>& idx,
+            Vectors& m, Vectors& g) {
+  m.clear();
+  g.clear();
+  for (const auto i : idx) {
+    m.push_back(points[i].map);
+    g.push_back(points[i].grid);
+  }
+}
 
-  // Leave-one-out residual of each active point; nullopt where the rest cannot be fitted.
-  const auto leave_one_out = [&](const std::vector<std::size_t>& set) {
-    std::vector<std::optional<Residual>> loo(set.size());
-    for (std::size_t k = 0; k < set.size(); ++k) {
-      std::vector<std::size_t> rest = set;
-      rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(k));
-      Vectors rm, rg;
-      gather(rest, rm, rg);
-      if (!fittable(rm, c)) continue;
-      loo[k] = residual_of(fit_model(rm, rg, c.model, res.site_combined_factor), points[set[k]]);
-    }
-    return loo;
-  };
+using LeaveOneOut = std::vector<std::optional<Residual>>;
 
+// Leave-one-out residual of each point of `set`; nullopt where the rest cannot be fitted.
+LeaveOneOut leave_one_out(const std::vector<ControlPoint>& points,
+                          const std::vector<std::size_t>& set, const GeorefConfig& c,
+                          double combined_factor) {
+  LeaveOneOut loo(set.size());
+  for (std::size_t k = 0; k < set.size(); ++k) {
+    std::vector<std::size_t> rest = set;
+    rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(k));
+    Vectors rm, rg;
+    gather(points, rest, rm, rg);
+    if (!fittable(rm, c)) continue;
+    loo[k] = residual_of(fit_model(rm, rg, c.model, combined_factor), points[set[k]]);
+  }
+  return loo;
+}
+
+// Flags the worst leave-one-out residual while it stands out of the rest's robust sigma, and
+// (with exclude_outliers) drops it from `active` while a majority remains and the rest can
+// still be fitted. Returns the flags; `loo` is left for the final `active`.
+std::vector<bool> flag_outliers(const std::vector<ControlPoint>& points,
+                                std::vector<std::size_t>& active, const GeorefConfig& c,
+                                GeorefResult& res, LeaveOneOut& loo) {
   std::vector<bool> outlier(points.size(), false);
-  std::vector<std::optional<Residual>> loo = leave_one_out(active);
+  loo = leave_one_out(points, active, c, res.site_combined_factor);
+  Vectors m, g;
   while (true) {
     std::vector<double> norms;
     std::size_t worst = 0;
@@ -242,17 +250,19 @@ GeorefResult fit_georef(const std::vector<ControlPoint>& points, const Crs& crs,
     if (!can_drop) break;  // flagged, but kept in the fit
     const std::size_t dropped = active[worst];
     active.erase(active.begin() + static_cast<std::ptrdiff_t>(worst));
-    gather(active, m, g);
+    gather(points, active, m, g);
     if (!fittable(m, c)) {  // dropping it leaves the rest degenerate: keep it in the fit
       active.insert(active.begin() + static_cast<std::ptrdiff_t>(worst), dropped);
       break;
     }
-    loo = leave_one_out(active);
+    loo = leave_one_out(points, active, c, res.site_combined_factor);
   }
+  return outlier;
+}
 
-  gather(active, m, g);
-  res.T_grid_map = fit_model(m, g, c.model, res.site_combined_factor);
-  res.scale_ppm = (res.T_grid_map.scale - 1.0) * 1e6;
+// Every point's residual against the final fit, and the RMS figures.
+void add_residuals(const std::vector<ControlPoint>& points, const std::vector<std::size_t>& active,
+                   const std::vector<bool>& outlier, const LeaveOneOut& loo, GeorefResult& res) {
   double fit2 = 0.0, h2 = 0.0, v2 = 0.0, loo2 = 0.0, check2 = 0.0;
   int nloo = 0;
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -282,6 +292,30 @@ GeorefResult fit_georef(const std::vector<ControlPoint>& points, const Crs& crs,
   res.rms_vertical = std::sqrt(v2 / n);
   res.rms_leave_one_out = nloo ? std::sqrt(loo2 / nloo) : 0.0;
   res.rms_check = res.check_points ? std::sqrt(check2 / res.check_points) : 0.0;
+}
+
+}  // namespace
+
+GeorefResult fit_georef(const std::vector<ControlPoint>& points, const Crs& crs,
+                        const GeorefConfig& c) {
+  std::vector<std::size_t> active = fit_points(points);
+  Vectors m, g;
+  gather(points, active, m, g);
+  check_geometry(m, g, c);
+
+  GeorefResult res;
+  res.model = c.model;
+  res.site_grid = centroid(g);
+  res.site_point_scale = crs.point_scale(res.site_grid);
+  res.site_elevation_factor = crs.elevation_factor(res.site_grid);
+  res.site_combined_factor = res.site_point_scale * res.site_elevation_factor;
+
+  LeaveOneOut loo;
+  const std::vector<bool> outlier = flag_outliers(points, active, c, res, loo);
+  gather(points, active, m, g);
+  res.T_grid_map = fit_model(m, g, c.model, res.site_combined_factor);
+  res.scale_ppm = (res.T_grid_map.scale - 1.0) * 1e6;
+  add_residuals(points, active, outlier, loo, res);
   return res;
 }
 
