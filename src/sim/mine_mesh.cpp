@@ -248,106 +248,128 @@ bool in_floor_slab(const Drift& d, int k, const Eigen::Vector3d& p) {
   return std::abs(u) < 0.5 * d.profile.width_m && std::abs(v) < 0.6;
 }
 
+// A line at (u across, v up) of the drift's frame from `from` to `to` (m along), every 0.5 m.
+std::vector<Eigen::Vector3d> drift_line(const Drift& d, double u, double v, double from, double to,
+                                        double res) {
+  std::vector<Eigen::Vector3d> path;
+  const int n = std::max(1, static_cast<int>(std::ceil((to - from) / 0.5)));
+  for (int i = 0; i <= n; ++i) {
+    const Frame f = frame_at(d, from + (to - from) * i / n, res);
+    path.push_back(f.p + u * f.l + v * Eigen::Vector3d::UnitZ());
+  }
+  return path;
+}
+
+// Posts every 2 m and two rails along the left wall (from before a sump, if there is one).
+void add_railings(TriangleMesh& mesh, const Drift& d, double s0, double s1, int index, double res) {
+  const auto label = PointLabel::infrastructure;
+  const double half = 0.5 * d.profile.width_m;
+  const double from = d.sump_depth_m > 0 ? std::max(s0, d.length() - d.sump_length_m - 4.0) : s0;
+  const double u = -(half - 0.5);
+  for (double s = from; s <= s1; s += 2.0) {
+    const Frame f = frame_at(d, s, res);
+    Eigen::Matrix3d ax;
+    ax.col(0) = Eigen::Vector3d(f.l.y(), -f.l.x(), 0) * 0.03;
+    ax.col(1) = f.l * 0.03;
+    ax.col(2) = Eigen::Vector3d(0, 0, 0.55);
+    add_box(mesh, f.p + u * f.l + Eigen::Vector3d(0, 0, 0.55), ax, label, index);
+  }
+  add_tube(mesh, drift_line(d, u, 0.55, from, s1, res), 0.025, 6, label, index);
+  add_tube(mesh, drift_line(d, u, 1.05, from, s1, res), 0.025, 6, label, index);
+}
+
+// Bolt plates on the arch every 1.5 m, five across, sunk 3 cm into the rock surface.
+void add_rock_bolts(TriangleMesh& mesh, const Drift& d, const DriftSurface& surf, double s0,
+                    double s1, int index, double res) {
+  static constexpr double angles[5] = {0.35, 0.95, 1.5708, 2.19, 2.79};
+  const double half = 0.5 * d.profile.width_m;
+  for (double s = s0 + 0.75; s < s1 - 0.3; s += 1.5) {
+    const Frame f = frame_at(d, s, res);
+    for (double th : angles) {
+      ProfileVertex pv{
+          -half * std::cos(th),
+          d.profile.wall_height_m + (d.profile.height_m - d.profile.wall_height_m) * std::sin(th),
+          0, 0, false};
+      Eigen::Vector2d n(-std::cos(th) / half,
+                        std::sin(th) / (d.profile.height_m - d.profile.wall_height_m));
+      n.normalize();
+      pv.nu = n.x();
+      pv.nv = n.y();
+      const Eigen::Vector3d nw = pv.nu * f.l + pv.nv * Eigen::Vector3d::UnitZ();
+      const Eigen::Vector3d at = surf.surface(f, pv, s) - nw * 0.03;
+      Eigen::Matrix3d ax;
+      const Eigen::Vector3d t = Eigen::Vector3d(f.t.x(), f.t.y(), 0).normalized();
+      ax.col(0) = t * 0.08;
+      ax.col(1) = nw.cross(t).normalized() * 0.08;
+      ax.col(2) = nw * 0.035;
+      add_box(mesh, at, ax, PointLabel::infrastructure, index);
+    }
+  }
+}
+
+// A ventilation door 1.5 m before the drift's end: its profile, slightly shrunk, capped.
+void add_door(TriangleMesh& mesh, const Drift& d, const DriftSurface& surf,
+              const std::vector<ProfileVertex>& profile, int index, double res) {
+  const Frame f = frame_at(d, d.length() - 1.5, res);
+  std::vector<ProfileVertex> shrunk = profile;
+  for (auto& pv : shrunk) {
+    pv.u *= 0.97;
+    pv.v = 0.05 + pv.v * 0.97;
+  }
+  std::vector<int> ring;
+  for (const auto& pv : shrunk)
+    ring.push_back(
+        mesh.add_vertex((f.p + pv.u * f.l + pv.v * Eigen::Vector3d::UnitZ()).cast<float>()));
+  add_cap(mesh, ring, surf, f, shrunk, 1.0, d.profile.height_m, 0.5, PointLabel::infrastructure,
+          index, false);
+}
+
+// A loader parked in the middle of the drift: body, cab, bucket and four wheels.
+void add_equipment(TriangleMesh& mesh, const Drift& d, double s0, double s1, int index,
+                   double res) {
+  const double half = 0.5 * d.profile.width_m;
+  const Frame f = frame_at(d, 0.5 * (s0 + s1), res);
+  const Eigen::Vector3d t = Eigen::Vector3d(f.t.x(), f.t.y(), 0).normalized();
+  const Eigen::Vector3d base = f.p - (half - 1.6) * f.l;
+  const auto box = [&](double along, double across, double up, double hl, double hw, double hh) {
+    Eigen::Matrix3d ax;
+    ax.col(0) = t * hl;
+    ax.col(1) = f.l * hw;
+    ax.col(2) = Eigen::Vector3d(0, 0, hh);
+    add_box(mesh, base + along * t + across * f.l + Eigen::Vector3d(0, 0, up), ax,
+            PointLabel::infrastructure, index);
+  };
+  box(0.0, 0.0, 1.3, 3.4, 1.2, 0.65);    // body
+  box(-1.6, 0.5, 2.35, 0.8, 0.55, 0.4);  // cab
+  box(3.9, 0.0, 0.9, 0.5, 1.3, 0.45);    // bucket
+  for (double a : {-2.3, 2.0})
+    for (double c : {-1.0, 1.0}) box(a, c, 0.65, 0.65, 0.3, 0.65);  // wheels
+}
+
 void add_infrastructure(TriangleMesh& mesh, const Drift& d, const MineLayout& layout,
                         const DriftSurface& surf, const std::vector<ProfileVertex>& profile,
                         int index, double res) {
   const Infrastructure& in = d.infra;
-  const double len = d.length();
   const double half = 0.5 * d.profile.width_m;
   const double s0 = d.parent >= 0 ? 0.5 * layout.drifts[d.parent].profile.width_m + 0.6 : 0.5;
-  const double s1 = len - (d.cap_end ? 0.6 : 0.0);
+  const double s1 = d.length() - (d.cap_end ? 0.6 : 0.0);
   if (s1 - s0 < 2.0) return;
-  const auto line = [&](double u, double v, double from, double to) {
-    std::vector<Eigen::Vector3d> path;
-    const int n = std::max(1, static_cast<int>(std::ceil((to - from) / 0.5)));
-    for (int i = 0; i <= n; ++i) {
-      const Frame f = frame_at(d, from + (to - from) * i / n, res);
-      path.push_back(f.p + u * f.l + v * Eigen::Vector3d::UnitZ());
-    }
-    return path;
-  };
+  const auto line = [&](double u, double v) { return drift_line(d, u, v, s0, s1, res); };
   const auto label = PointLabel::infrastructure;
   if (in.pipes) {
-    add_tube(mesh, line(-(half - 0.35), 2.6, s0, s1), 0.08, 8, label, index);
-    add_tube(mesh, line(-(half - 0.4), 2.25, s0, s1), 0.05, 6, label, index);
+    add_tube(mesh, line(-(half - 0.35), 2.6), 0.08, 8, label, index);
+    add_tube(mesh, line(-(half - 0.4), 2.25), 0.05, 6, label, index);
   }
-  if (in.cables) add_tube(mesh, line(half - 0.25, 2.2, s0, s1), 0.03, 6, label, index);
-  if (in.vent_duct)
-    add_tube(mesh, line(0.9, d.profile.height_m - 0.95, s0, s1), 0.38, 12, label, index);
+  if (in.cables) add_tube(mesh, line(half - 0.25, 2.2), 0.03, 6, label, index);
+  if (in.vent_duct) add_tube(mesh, line(0.9, d.profile.height_m - 0.95), 0.38, 12, label, index);
   if (in.rails) {
-    add_tube(mesh, line(0.55, 0.07, s0, s1), 0.05, 4, label, index);
-    add_tube(mesh, line(-0.55, 0.07, s0, s1), 0.05, 4, label, index);
+    add_tube(mesh, line(0.55, 0.07), 0.05, 4, label, index);
+    add_tube(mesh, line(-0.55, 0.07), 0.05, 4, label, index);
   }
-  if (in.railings) {
-    const double from = d.sump_depth_m > 0 ? std::max(s0, len - d.sump_length_m - 4.0) : s0;
-    const double u = -(half - 0.5);
-    for (double s = from; s <= s1; s += 2.0) {
-      const Frame f = frame_at(d, s, res);
-      Eigen::Matrix3d ax;
-      ax.col(0) = Eigen::Vector3d(f.l.y(), -f.l.x(), 0) * 0.03;
-      ax.col(1) = f.l * 0.03;
-      ax.col(2) = Eigen::Vector3d(0, 0, 0.55);
-      add_box(mesh, f.p + u * f.l + Eigen::Vector3d(0, 0, 0.55), ax, label, index);
-    }
-    add_tube(mesh, line(u, 0.55, from, s1), 0.025, 6, label, index);
-    add_tube(mesh, line(u, 1.05, from, s1), 0.025, 6, label, index);
-  }
-  if (in.rock_bolts) {
-    static constexpr double angles[5] = {0.35, 0.95, 1.5708, 2.19, 2.79};
-    for (double s = s0 + 0.75; s < s1 - 0.3; s += 1.5) {
-      const Frame f = frame_at(d, s, res);
-      for (double th : angles) {
-        ProfileVertex pv{
-            -half * std::cos(th),
-            d.profile.wall_height_m + (d.profile.height_m - d.profile.wall_height_m) * std::sin(th),
-            0, 0, false};
-        Eigen::Vector2d n(-std::cos(th) / half,
-                          std::sin(th) / (d.profile.height_m - d.profile.wall_height_m));
-        n.normalize();
-        pv.nu = n.x();
-        pv.nv = n.y();
-        const Eigen::Vector3d nw = pv.nu * f.l + pv.nv * Eigen::Vector3d::UnitZ();
-        const Eigen::Vector3d at = surf.surface(f, pv, s) - nw * 0.03;
-        Eigen::Matrix3d ax;
-        const Eigen::Vector3d t = Eigen::Vector3d(f.t.x(), f.t.y(), 0).normalized();
-        ax.col(0) = t * 0.08;
-        ax.col(1) = nw.cross(t).normalized() * 0.08;
-        ax.col(2) = nw * 0.035;
-        add_box(mesh, at, ax, label, index);
-      }
-    }
-  }
-  if (in.door) {
-    const Frame f = frame_at(d, len - 1.5, res);
-    std::vector<ProfileVertex> shrunk = profile;
-    for (auto& pv : shrunk) {
-      pv.u *= 0.97;
-      pv.v = 0.05 + pv.v * 0.97;
-    }
-    std::vector<int> ring;
-    for (const auto& pv : shrunk)
-      ring.push_back(
-          mesh.add_vertex((f.p + pv.u * f.l + pv.v * Eigen::Vector3d::UnitZ()).cast<float>()));
-    add_cap(mesh, ring, surf, f, shrunk, 1.0, d.profile.height_m, 0.5, label, index, false);
-  }
-  if (in.equipment) {
-    const double s = 0.5 * (s0 + s1);
-    const Frame f = frame_at(d, s, res);
-    const Eigen::Vector3d t = Eigen::Vector3d(f.t.x(), f.t.y(), 0).normalized();
-    const Eigen::Vector3d base = f.p - (half - 1.6) * f.l;
-    const auto box = [&](double along, double across, double up, double hl, double hw, double hh) {
-      Eigen::Matrix3d ax;
-      ax.col(0) = t * hl;
-      ax.col(1) = f.l * hw;
-      ax.col(2) = Eigen::Vector3d(0, 0, hh);
-      add_box(mesh, base + along * t + across * f.l + Eigen::Vector3d(0, 0, up), ax, label, index);
-    };
-    box(0.0, 0.0, 1.3, 3.4, 1.2, 0.65);    // body
-    box(-1.6, 0.5, 2.35, 0.8, 0.55, 0.4);  // cab
-    box(3.9, 0.0, 0.9, 0.5, 1.3, 0.45);    // bucket
-    for (double a : {-2.3, 2.0})
-      for (double c : {-1.0, 1.0}) box(a, c, 0.65, 0.65, 0.3, 0.65);  // wheels
-  }
+  if (in.railings) add_railings(mesh, d, s0, s1, index, res);
+  if (in.rock_bolts) add_rock_bolts(mesh, d, surf, s0, s1, index, res);
+  if (in.door) add_door(mesh, d, surf, profile, index, res);
+  if (in.equipment) add_equipment(mesh, d, s0, s1, index, res);
 }
 
 }  // namespace
