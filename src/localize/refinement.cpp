@@ -136,29 +136,23 @@ std::vector<Refined> coarse_candidates(const PreparedScan& q,
   return candidates;
 }
 
-// Starts near the best fit: a few fine ICP iterations tell whether a start returns to a pose
-// already in `refined` (held there); one that does not is a competitor, refined and verified
-// as one and added.
-void probe_from(const std::vector<Eigen::Isometry3d>& starts, std::vector<Refined>& refined,
+}  // namespace
+
+// A few fine ICP iterations tell whether a start returns to a candidate's pose (held there);
+// one that does not is a competitor, refined and verified as one.
+void probe_near(std::vector<Refined>& candidates, const std::vector<Eigen::Isometry3d>& starts,
                 const PreparedScan& q, const MapSurface& map, const LocalizerConfig& cfg) {
   registration::IcpConfig probe = fine_icp_config(cfg);
   probe.max_iterations = cfg.icp_coarse_iterations;
   for (const auto& T0 : starts) {
     Refined x;
     x.icp = registration::align_icp(q.fine_icp, map.index, map.normals, T0, probe);
-    if (is_duplicate(refined, x.icp.T_target_source, cfg)) continue;  // pulled back: held
+    if (is_duplicate(candidates, x.icp.T_target_source, cfg)) continue;  // pulled back: held
     x.icp = fine_icp(q, map, x.icp.T_target_source, cfg);
-    if (is_duplicate(refined, x.icp.T_target_source, cfg)) continue;
+    if (is_duplicate(candidates, x.icp.T_target_source, cfg)) continue;
     verify_fine(x, q, map, cfg);
-    refined.push_back(std::move(x));
+    candidates.push_back(std::move(x));
   }
-}
-
-}  // namespace
-
-void probe_near(std::vector<Refined>& candidates, const std::vector<Eigen::Isometry3d>& starts,
-                const PreparedScan& q, const MapSurface& map, const LocalizerConfig& cfg) {
-  probe_from(starts, candidates, q, map, cfg);
   std::stable_sort(candidates.begin(), candidates.end(), by_score);
   if (!candidates.empty()) full_information(candidates.front(), q, map, cfg);
 }
