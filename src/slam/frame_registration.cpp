@@ -3,10 +3,11 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
-#include <thread>
 
+#include "adit/registration/parallel.hpp"
 #include "adit/registration/point_to_plane.hpp"
 #include "adit/registration/skew.hpp"
 
@@ -34,21 +35,18 @@ void evaluate_range(const std::vector<Eigen::Vector3d>& src, std::size_t begin, 
   }
 }
 
-// Two halves, the second on its own thread; summed in a fixed order (thread-count free).
+// Two halves (on TBB's shared workers with threads > 1), summed in a fixed order: the result
+// does not depend on the thread count.
 Accum evaluate(const std::vector<Eigen::Vector3d>& src, const LocalMap& map,
                const Eigen::Isometry3d& T, double max_d, double kernel, int threads) {
-  Accum a, b;
+  std::array<Accum, 2> halves;
   const std::size_t half = src.size() / 2;
-  if (threads > 1 && src.size() > 256) {
-    std::thread worker([&] { evaluate_range(src, half, src.size(), map, T, max_d, kernel, b); });
-    evaluate_range(src, 0, half, map, T, max_d, kernel, a);
-    worker.join();
-  } else {
-    evaluate_range(src, 0, half, map, T, max_d, kernel, a);
-    evaluate_range(src, half, src.size(), map, T, max_d, kernel, b);
-  }
-  a += b;
-  return a;
+  registration::detail::parallel_chunks(2, src.size() > 256 ? threads : 1, [&](int h) {
+    evaluate_range(src, h == 0 ? 0 : half, h == 0 ? half : src.size(), map, T, max_d, kernel,
+                   halves[static_cast<std::size_t>(h)]);
+  });
+  halves[0] += halves[1];
+  return halves[0];
 }
 
 // y = (M S)^-1 delta: normalised coordinates of a raw pose change (see information.hpp).
