@@ -8,9 +8,9 @@ find_package(Threads REQUIRED)
 add_library(adit_server STATIC
   compute_pool.cpp handler.cpp listener.cpp map_registry.cpp metrics.cpp multipart.cpp
   openapi.cpp options.cpp problem.cpp query.cpp result_json.cpp server.cpp session.cpp
-  map_cloud.cpp viewer_assets.cpp viewer_routes.cpp)
+  map_cloud.cpp viewer_assets.cpp viewer_routes.cpp localizer_settings.cpp)
 target_include_directories(adit_server PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(adit_server PUBLIC adit_io Boost::headers CLI11::CLI11
+target_link_libraries(adit_server PUBLIC adit_io adit_localize_settings Boost::headers CLI11::CLI11
                                          nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(adit_server PUBLIC BOOST_ASIO_NO_DEPRECATED BOOST_BEAST_USE_STD_STRING_VIEW)
 adit_target_defaults(adit_server)

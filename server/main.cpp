@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   MapRegistry maps;
   try {
     for (const auto& spec : o.maps) {
-      maps.add(load_map(spec));
+      maps.add(load_map(spec, o.localizer));
       std::cout << "loaded map " << spec.name << " from " << spec.file.string() << " (version "
                 << maps.find(spec.name)->version << ")" << std::endl;
     }

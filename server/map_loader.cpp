@@ -4,6 +4,7 @@
 
 #if defined(ADIT_SERVER_HAS_LOCALIZER)
 #include "adit/localize/localizer.hpp"
+#include "adit/localize/localizer_config.hpp"
 #include "adit/map/package.hpp"
 #endif
 
@@ -11,7 +12,7 @@ namespace adit::server {
 
 #if defined(ADIT_SERVER_HAS_LOCALIZER)
 
-MapEntry load_map(const MapSpec& spec) {
+MapEntry load_map(const MapSpec& spec, const localize::LocalizerConfig& config) {
   std::shared_ptr<const map::MapPackage> package;
   try {
     package = std::make_shared<const map::MapPackage>(spec.file);
@@ -29,7 +30,7 @@ MapEntry load_map(const MapSpec& spec) {
   entry.info["file"] = spec.file.string();
   entry.info["file_size"] = package->file_size();
   entry.cloud = MapPoints{package->origin(), package->points(), package};
-  auto localizer = std::make_shared<const localize::Localizer>(package);
+  auto localizer = std::make_shared<const localize::Localizer>(package, config);
   entry.localize = [localizer, name = spec.name](const PointCloud& scan,
                                                  const Trajectory& trajectory,
                                                  const localize::LocalizeOptions& options) {
@@ -42,7 +43,7 @@ MapEntry load_map(const MapSpec& spec) {
 
 #else
 
-MapEntry load_map(const MapSpec& spec) {
+MapEntry load_map(const MapSpec& spec, const localize::LocalizerConfig& /*config*/) {
   throw std::runtime_error("map '" + spec.name + "' (" + spec.file.string() +
                            "): this adit-server was built without the map and localize "
                            "components, so it cannot load map packages");

@@ -7,8 +7,8 @@
 
 namespace adit::server {
 
-/// Loads the package named by `spec`; throws std::runtime_error naming the file and
-/// the problem (missing, corrupt, wrong version, ...).
-MapEntry load_map(const MapSpec& spec);
+/// Loads the package named by `spec` for a Localizer with `config`; throws
+/// std::runtime_error naming the file and the problem (missing, corrupt, wrong version, ...).
+MapEntry load_map(const MapSpec& spec, const localize::LocalizerConfig& config);
 
 }  // namespace adit::server

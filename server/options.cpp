@@ -6,6 +6,9 @@
 #include <set>
 #include <stdexcept>
 
+#include "adit/localize/settings.hpp"
+#include "localizer_settings.hpp"
+
 namespace adit::server {
 namespace {
 
@@ -71,10 +74,21 @@ ParsedOptions parse_options(int argc, const char* const* argv) {
   std::string listen = "127.0.0.1:8080";
   double body_limit_mib = static_cast<double>(o.body_limit) / (1024.0 * 1024.0);
   double request_timeout_s = 120, idle_timeout_s = 30;
+  std::string localizer_config;
+  auto reader = std::make_shared<LocalizerSectionReader>();
+  app.config_formatter(reader);
+  app.allow_config_extras(CLI::config_extras_mode::error);
   app.set_config(
       "--config", "",
-      "Read any of these options from an INI/TOML file (key = value, the long option "
-      "name without dashes; repeat 'map' as an array: map = [\"a=a.adm\", \"b=b.adm\"])");
+      "Read any of these options from a TOML/INI file (key = value, the long option name "
+      "without dashes; repeat 'map' as an array: map = [\"a=a.adm\", \"b=b.adm\"]) and the "
+      "Localizer's settings from its [localizer] section; an unknown key is an error");
+  app.add_option("--localizer-config", localizer_config,
+                 "A TOML/INI file of Localizer settings (at its top or under [localizer]), "
+                 "applied after --config's; docs/configuration.md and --help-localizer list them");
+  bool help_localizer = false;
+  app.add_flag("--help-localizer", help_localizer,
+               "Print every Localizer setting with its default, unit and meaning, and exit");
   app.add_option("--map", maps,
                  "A map package to serve, NAME=FILE (repeatable); NAME is the {map} in URLs");
   app.add_option("--listen", listen,
@@ -115,6 +129,10 @@ ParsedOptions parse_options(int argc, const char* const* argv) {
   ParsedOptions out;
   try {
     app.parse(argc, argv);
+    if (help_localizer) {
+      out.message = localize::settings_markdown();
+      return out;
+    }
     for (const auto& m : maps) o.maps.push_back(parse_map_spec(m));
     std::set<std::string> names;
     for (const auto& m : o.maps) {
@@ -130,14 +148,26 @@ ParsedOptions parse_options(int argc, const char* const* argv) {
     if (o.token.empty()) {
       if (const char* env = std::getenv("ADIT_TOKEN")) o.token = env;
     }
+    apply_localizer_items(reader->localizer_items(), "--config [localizer]", o.localizer);
+    if (!localizer_config.empty()) read_localizer_file(localizer_config, o.localizer);
   } catch (const CLI::CallForHelp&) {
     out.message = app.help();
+    return out;
+  } catch (const CLI::ConfigError& e) {
+    const std::string what = e.what(), prefix = "INI was not able to parse ";
+    out.exit_code = 2;
+    out.message = "adit-server: --config: " +
+                  (what.rfind(prefix, 0) == 0
+                       ? "unknown key '" + what.substr(prefix.size()) +
+                             "' (keys are the long options without dashes; Localizer settings go "
+                             "under [localizer])"
+                       : what);
     return out;
   } catch (const CLI::ParseError& e) {
     out.exit_code = 2;
     out.message = "adit-server: " + std::string(e.what()) + "\nRun with --help for usage.";
     return out;
-  } catch (const std::invalid_argument& e) {
+  } catch (const std::invalid_argument& e) {  // SettingError too
     out.exit_code = 2;
     out.message = "adit-server: " + std::string(e.what());
     return out;

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "adit/localize/localizer_config.hpp"
+
 namespace adit::server {
 
 struct MapSpec {
@@ -29,6 +31,9 @@ struct ServerOptions {
   int retry_after_s = 2;  ///< Retry-After of a 503, seconds
   std::string token;      ///< bearer token required on every route but /healthz; empty: none
   std::filesystem::path three_root = "/usr/share/javascript/three";  ///< three.js for the viewer
+  /// Every map's Localizer: defaults, then the --config file's [localizer] section, then
+  /// --localizer-config FILE (docs/configuration.md).
+  localize::LocalizerConfig localizer;
 };
 
 /// The outcome of parsing a command line: options, or an exit code and text (--help,
@@ -39,8 +44,8 @@ struct ParsedOptions {
   std::string message;  ///< printed to stdout when exit_code is 0 (help), else stderr
 };
 
-/// Parses argv (and --config FILE); ADIT_TOKEN in the environment supplies the token
-/// when neither the command line nor the config sets one.
+/// Parses argv (and --config FILE, --localizer-config FILE); ADIT_TOKEN in the environment supplies
+/// the token when neither the command line nor the config sets one.
 ParsedOptions parse_options(int argc, const char* const* argv);
 
 /// "NAME=FILE" -> MapSpec; throws std::invalid_argument naming the problem.

@@ -9,7 +9,7 @@
 // peak resident memory; plus the map's load time.
 //
 // Degraded inputs are made here, from the same section, deterministically per seed:
-// --set NAME=VALUE changes a Localizer setting (config_overrides.hpp), for calibration runs.
+// --set NAME=VALUE changes a Localizer setting (docs/configuration.md), for calibration runs.
 // --noise-factor F adds isotropic Gaussian noise so that the total range noise is F times
 // the sensor's (sigma_add = sigma * sqrt(F^2 - 1)); --outliers P adds uniform points in
 // the scan's bounding box so that a share P of the result are outliers. --gravity-aligned
@@ -39,10 +39,10 @@
 #include "adit/io/tum.hpp"
 #include "adit/localize/localizer.hpp"
 #include "adit/localize/localizer_config.hpp"
+#include "adit/localize/settings.hpp"
 #include "adit/localize/verdict.hpp"
 #include "adit/map/package.hpp"
 #include "adit/ms_since.hpp"
-#include "config_overrides.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -339,12 +339,12 @@ int run(const Options& o) {
   if (manifest.contains("map_origin"))
     for (int i = 0; i < 3; ++i) sim_origin[i] = manifest["map_origin"][static_cast<std::size_t>(i)];
 
+  adit::localize::LocalizerConfig config;  // a bad --set fails before the map loads
+  for (const auto& a : o.overrides) adit::localize::apply_assignment(config, a);
   const double rss0 = peak_rss_mb();
   const auto t_load = Clock::now();
   auto pkg = std::make_shared<const adit::map::MapPackage>(o.map);
   const double package_ms = ms_since(t_load);
-  adit::localize::LocalizerConfig config;
-  for (const auto& a : o.overrides) adit::bench::apply_override(config, a);
   const adit::localize::Localizer loc(pkg, config);
   const double load_ms = ms_since(t_load);
 
@@ -420,9 +420,9 @@ int main(int argc, char** argv) {
   app.add_option("--outliers", o.outliers, "share of uniform outlier points added")
       ->check(CLI::Range(0.0, 0.9));
   app.add_option("--set", o.overrides,
-                 "NAME=VALUE: change one Localizer setting for this run (repeatable; an unknown "
-                 "NAME lists the known ones), e.g. --set fine_score_ratio=0 --set "
-                 "search_elsewhere=0");
+                 "NAME=VALUE: change one Localizer setting for this run (repeatable; the names "
+                 "of docs/configuration.md, lists comma-separated), e.g. --set "
+                 "fine_score_ratio=0 --set turn_probe_m=");
   CLI11_PARSE(app, argc, argv);
   try {
     return run(o);

@@ -52,7 +52,13 @@ def main():
     for c in a.config:
         name, _, rest = c.partition("=")
         pkg, _, sets = rest.partition(":")
-        configs.append((name, pkg, [s for s in sets.split(",") if s]))
+        items = []
+        for s in sets.split(","):  # a piece without '=' continues a list: turn_probe_m=0.5,1
+            if items and "=" not in s:
+                items[-1] += "," + s
+            elif s:
+                items.append(s)
+        configs.append((name, pkg, items))
     binaries = dict(b.partition("=")[::2] for b in a.binary)
     times = {name: {"localized": [], "refused_in_map": [], "negative": []} for name, _, _ in configs}
     by_drift = {name: {} for name, _, _ in configs}

@@ -40,9 +40,15 @@ def outcome(s):
 
 
 def parse_config(text):
-    """NAME=ITEM,ITEM...: an ITEM pack:ARG goes to adit-map pack, any other to --set."""
+    """NAME=ITEM,ITEM...: an ITEM pack:ARG goes to adit-map pack, any other to --set; a piece
+    without '=' continues the list value before it (turn_probe_m=0.5,1)."""
     name, _, rest = text.partition("=")
-    items = [s for s in rest.split(",") if s]
+    items = []
+    for s in rest.split(","):
+        if items and "=" not in s and not s.startswith("pack:"):
+            items[-1] += "," + s
+        elif s:
+            items.append(s)
     pack = [s[len("pack:"):] for s in items if s.startswith("pack:")]
     sets = [s for s in items if not s.startswith("pack:")]
     return name, sets, pack

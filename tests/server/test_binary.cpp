@@ -6,6 +6,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "http_client.hpp"
@@ -190,6 +191,54 @@ TEST(ServerBinary, SigtermFinishesARequestInProgressThenExits0) {
   EXPECT_EQ(status_of(raw), 404) << raw;  // answered in full (the map is unknown)
   EXPECT_NE(raw.find("Connection: close"), std::string::npos) << raw;
   EXPECT_EQ(server.terminate(20), 0) << server.output();
+}
+
+TEST(ServerBinary, ConfigFileRefusesUnknownKeysAndBadLocalizerSettings) {
+  const auto check = [](const std::string& name, const std::string& text,
+                        const std::vector<std::string>& expected) {
+    const auto cfg = temp_file(name, text);
+    const auto r = run_command({server_binary(), "--config", cfg.string()}, 30);
+    EXPECT_EQ(r.exit_code, 2) << text;
+    for (const auto& e : expected)
+      EXPECT_NE(r.err.find(e), std::string::npos) << e << ": " << r.err;
+    std::filesystem::remove(cfg);
+  };
+  check("typo.toml", "wokers = 2\n", {"unknown key 'wokers'"});
+  check("unknown.toml", "[localizer]\nicp_fine_distanse = 0.2\n",
+        {"--config [localizer]", "unknown localizer setting 'icp_fine_distanse'"});
+  check("range.toml", "[localizer]\nverdict.min_score = 3\n",
+        {"'verdict.min_score'", "'3'", "[0, 1]"});
+  check("section.toml", "[localizer.ransac]\nnum_hypotheses = many\n",
+        {"'ransac.num_hypotheses'", "'many'", "whole number"});
+  check("kernel.toml", "[localizer]\nicp_fine_kernel = \"gauss\"\n",
+        {"'icp_fine_kernel'", "tukey"});
+  const auto missing =
+      run_command({server_binary(), "--localizer-config", "/nonexistent.toml"}, 30);
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("/nonexistent.toml"), std::string::npos) << missing.err;
+}
+
+TEST(ServerBinary, DocumentedConfigurationParses) {
+  // docs/configuration.md's example file: accepted up to loading its (absent) map.
+  std::ifstream in(ADIT_SOURCE_DIR "/docs/configuration.md");
+  std::stringstream doc;
+  doc << in.rdbuf();
+  const std::string text = doc.str();
+  const auto begin = text.find("```toml\n"), end = text.find("```", begin + 8);
+  ASSERT_NE(begin, std::string::npos);
+  const auto cfg = temp_file("documented.toml", text.substr(begin + 8, end - begin - 8));
+  const auto r = run_command({server_binary(), "--config", cfg.string()}, 30);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("/var/lib/adit/maps/jinchuan.adm"), std::string::npos) << r.err;
+  std::filesystem::remove(cfg);
+}
+
+TEST(ServerBinary, HelpLocalizerListsTheSettings) {
+  const auto r = run_command({server_binary(), "--help-localizer"}, 30);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  for (const char* name : {"| `verdict.min_score` | `0.35` |", "| `turn_probe_m` | `0.5,1` |",
+                           "| `icp_fine_kernel` | `cauchy` |"})
+    EXPECT_NE(r.out.find(name), std::string::npos) << name;
 }
 
 TEST(ServerBinary, ConfigFileNamesMaps) {

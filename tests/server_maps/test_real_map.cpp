@@ -242,6 +242,33 @@ TEST_F(RealMapTest, ConcurrentRequestsMatchSequentialOnes) {
   }
 }
 
+TEST_F(RealMapTest, LocalizerSettingsComeFromTheConfigFiles) {
+  // --config's [localizer] section, then --localizer-config over it: min_points from the
+  // first is overridden by the second, whose verdict.min_score (above the score the defaults
+  // give this scan) refuses a scan that the defaults localize.
+  const Scan scan = cut_scan(*surfaces_, {24, 0, 1.5}, 9.0, 35.0);
+  const auto file = *dir_ / "settings.pcd";
+  io::write_cloud(file, scan.cloud, io::Format::pcd);
+  const std::string body = read_bytes(file);
+  const json by_default = post("", body).json();
+  ASSERT_TRUE(check_pose(by_default, scan, "defaults")) << by_default.dump();
+  const double score = by_default["hypotheses"][0]["score"].get<double>();
+  ASSERT_LT(score, 0.999);
+  const auto config = *dir_ / "server.toml", localizer = *dir_ / "localizer.toml";
+  std::ofstream(config) << "workers = 1\n[localizer]\nmin_points = 100000000\n";
+  std::ofstream(localizer) << "min_points = 200\n[verdict]\nmin_score = "
+                           << std::to_string((score + 1) / 2) << "\n";
+  test::ServerProcess strict({"--map", "junction=" + (*dir_ / "junction.adm").string(), "--config",
+                              config.string(), "--localizer-config", localizer.string()},
+                             120);
+  const auto r = test::http_request(strict.port(), "POST", "/v1/maps/junction/localize", body,
+                                    "application/octet-stream");
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_FALSE(r.json()["localized"].get<bool>()) << r.body;
+  EXPECT_EQ(r.json()["reason"], "no_overlap") << r.body;
+  EXPECT_EQ(strict.terminate(60), 0) << strict.output();
+}
+
 TEST_F(RealMapTest, ScanFromElsewhereIsNotLocalized) {
   // A round chamber of 5 m radius with a domed roof: nothing like it is in the map.
   PointCloud chamber;
