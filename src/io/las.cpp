@@ -139,7 +139,8 @@ ReadResult read_las(std::span<const std::byte> data, const std::string& name) {
 
   const PointLayout layout = point_layout(h.point_format);
   CloudBuilder builder(
-      {.intensity = true, .time = layout.gps_time >= 0, .ring = false, .classification = true});
+      {.intensity = true, .time = layout.gps_time >= 0, .ring = false, .classification = true},
+      name);
   const auto n = static_cast<std::size_t>(h.point_count);
   builder.reserve(n);
   const std::byte* p = points.data();

@@ -157,7 +157,7 @@ void read_ascii(std::string_view text, const PcdHeader& h, const std::string& na
     col += f.count;
   }
   std::vector<std::string_view> words;
-  std::vector<double> values(n);
+  std::vector<double> values;  // sized from a line's actual words, never from COUNT alone
   std::uint64_t read = 0;
   std::size_t line_no = h.data_line, pos = 0;
   SlotValues v{};
@@ -177,6 +177,7 @@ void read_ascii(std::string_view text, const PcdHeader& h, const std::string& na
     if (words.size() != n)
       fail(name, where + std::to_string(words.size()) + " values, expected " + std::to_string(n) +
                      (words.size() < n ? " (too few)" : " (too many)"));
+    values.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
       const auto x = parse_number(words[k]);
       if (!x) fail(name, where + "'" + printable(words[k]) + "' is not a number");
@@ -200,7 +201,7 @@ ReadResult read_pcd(std::span<const std::byte> data, const std::string& name) {
   std::array<bool, kSlotCount> filled{};
   for (const PcdField& f : h.fields)
     if (f.slot) filled[static_cast<std::size_t>(*f.slot)] = true;
-  CloudBuilder builder(attributes_of(filled));
+  CloudBuilder builder(attributes_of(filled), name);
   const auto body = data.subspan(h.data_offset);
   switch (h.data) {
     case PcdData::ascii:

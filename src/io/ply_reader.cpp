@@ -197,7 +197,7 @@ ReadResult read_ply(std::span<const std::byte> data, const std::string& name) {
       fail(name, std::string("PLY vertex element has no '") + "xyz"[static_cast<int>(s)] +
                      "' property: x, y and z are required");
 
-  CloudBuilder builder(attributes_of(filled));
+  CloudBuilder builder(attributes_of(filled), name);
   BodyReader(data, h, name).read(vertex, slots, builder);
 
   ReadResult r;

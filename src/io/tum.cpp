@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "adit/io/coordinate_limits.hpp"
 #include "adit/io/mapped_file.hpp"
 #include "adit/io/write.hpp"
 #include "byte_reader.hpp"
@@ -45,6 +46,12 @@ Trajectory parse_tum(std::string_view text, const std::string& name) {
                                ": expected 8 finite numbers `t x y z qx qy qz qw`, value " +
                                std::to_string(k + 1) + " is missing or not a number");
     }
+    for (int k = 1; k <= 3; ++k)
+      if (std::abs(v[k]) > kMaxCoordinate)
+        detail::fail(name, "line " + std::to_string(line_no) + ": position value " +
+                               std::to_string(k) +
+                               " is beyond 1e8 m, which no CRS on Earth reaches: not a "
+                               "trajectory in metres");
     Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
     const double norm = q.norm();
     if (std::abs(norm - 1.0) > 1e-3)

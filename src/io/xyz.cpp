@@ -122,7 +122,8 @@ class XyzReader {
     builder_.emplace(CloudBuilder::Attributes{.intensity = has(Role::intensity),
                                               .time = has(Role::time),
                                               .ring = has(Role::ring),
-                                              .classification = has(Role::classification)});
+                                              .classification = has(Role::classification)},
+                     name_);
     builder_->reserve(estimate_);
     for (std::size_t c : column_)
       if (c != SIZE_MAX) needed_ = std::max(needed_, c + 1);

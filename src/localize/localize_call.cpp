@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "adit/io/coordinate_limits.hpp"
 #include "adit/localize/grid_pose.hpp"
 #include "adit/localize/turn_probe.hpp"
 #include "adit/ms_since.hpp"
@@ -28,10 +29,19 @@ LocalizerConfig call_config(const LocalizerConfig& c, const LocalizeOptions& o) 
   return out;
 }
 
-const PointCloud& with_enough_points(const PointCloud& scan, const LocalizerConfig& c) {
+const PointCloud& usable(const PointCloud& scan, const Trajectory& trajectory,
+                         const LocalizerConfig& c) {
   if (scan.size() < static_cast<std::size_t>(c.min_points))
     throw UnusableInput("the scan has " + std::to_string(scan.size()) +
                         " usable points; at least " + std::to_string(c.min_points) + " are needed");
+  for (std::size_t i = 0; i < trajectory.poses.size(); ++i) {
+    const Eigen::Vector3d d = trajectory.poses[i].T.translation() - scan.origin;
+    if (!(d.cwiseAbs().maxCoeff() <= io::kMaxReach))
+      throw UnusableInput("trajectory pose " + std::to_string(i) + " lies " +
+                          std::to_string(d.norm()) +
+                          " m from the scan: the trajectory must give T_scan_sensor, in the "
+                          "scan's own frame");
+  }
   return scan;
 }
 
@@ -45,7 +55,7 @@ LocalizeCall::LocalizeCall(const Localizer::Impl& map, const PointCloud& scan,
       options_(options),
       start_(Clock::now()),
       cfg_(call_config(map.config, options)),
-      q_(prepare_scan(with_enough_points(scan, cfg_), trajectory, cfg_)),
+      q_(prepare_scan(usable(scan, trajectory, cfg_), trajectory, cfg_)),
       region_(make_region(*map.map, options, scan, trajectory)),
       surface_{map.map->point_index(), map.normals, map.occupancy} {
   r_.map_version = map.map->version_hex();

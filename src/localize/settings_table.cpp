@@ -19,8 +19,9 @@ std::span<const Setting> localizer_settings() {
       ADIT_SETTING(
           "scan", min_points, "", 1, 1e9,
           "scan points needed after NaN removal; fewer are refused as unusable input (422)"),
-      ADIT_SETTING("scan", fine.voxel_size, "m", 0.01, 10,
-                   "voxel of the fine cloud that ICP and verification use"),
+      ADIT_SETTING("scan", fine.voxel_size, "m", 0.05, 10,
+                   "voxel of the fine cloud that ICP and verification use (a reader's 100 km "
+                   "extent in 2^21 cells at the least)"),
       ADIT_SETTING("scan", fine.isolated.enabled, "", 0, 1,
                    "drop scan points with too few neighbours before downsampling"),
       ADIT_SETTING("scan", fine.isolated.radius, "m", 0.01, 10,

@@ -129,10 +129,12 @@ std::string build_las(const LasSpec& spec) {
   return s;
 }
 
+// Signed coordinates tens of kilometres apart: as far as a reader takes them
+// (coordinate_limits.hpp, kMaxReach).
 std::vector<RawPoint> sample_points(bool extended) {
   return {{345678, 765432, 49750, 1000, static_cast<std::uint8_t>(extended ? 200 : 2), 1.5},
-          {-1000, 0, 2147483647, 65535, 6, 123456.25},
-          {2147483647, -2147483647, 0, 0, 31, -7.0}};
+          {-1000, 0, 16000000, 65535, 6, 123456.25},
+          {40000000, -40000000, 0, 0, 31, -7.0}};
 }
 
 ReadResult read_bytes(const std::string& s, const std::string& name,
@@ -411,6 +413,18 @@ TEST(Las, ReadsWktFromAnEvlrAndGeoTiffKeysFromAVlr) {
     EXPECT_NE(std::string(e.what()).find("badkeys.las: LAS GeoKeyDirectory states 40 keys"),
               std::string::npos)
         << e.what();
+  }
+}
+
+TEST(Las, CoordinatesThousandsOfKilometresApartAreRefusedByPoint) {
+  LasSpec spec;  // int32 extremes at a 1 mm scale: 2147 km from the first point
+  spec.points = sample_points(false);
+  spec.points[1].Z = 2147483647;
+  try {
+    read_bytes(build_las(spec), "far.las");
+    ADD_FAILURE() << "a point 2147 km from the first was read";
+  } catch (const ReadError& e) {
+    EXPECT_NE(std::string(e.what()).find("far.las: point 1 at"), std::string::npos) << e.what();
   }
 }
 
