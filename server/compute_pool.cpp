@@ -33,6 +33,12 @@ bool ComputePool::try_submit(std::function<void()> job) {
   return true;
 }
 
+bool ComputePool::has_room() const {
+  std::lock_guard lock(mutex_);
+  const auto idle = static_cast<std::size_t>(threads_.size()) - static_cast<std::size_t>(busy_);
+  return !stopping_ && jobs_.size() < capacity_ + idle;
+}
+
 void ComputePool::shutdown() {
   {
     std::lock_guard lock(mutex_);

@@ -32,6 +32,8 @@ class ComputePool {
 
   std::size_t queued() const;
   int busy() const;
+  /// Whether try_submit would take a job now (a header-time check: the answer can change).
+  bool has_room() const;
   std::size_t capacity() const { return capacity_; }
 
  private:

@@ -113,9 +113,44 @@ bool Handler::authorized(const RequestHeader& header) const {
   return constant_time_equal(value.substr(scheme.size()), config_.token);
 }
 
-std::optional<Response> Handler::check_header(const RequestHeader& header) const {
+namespace {
+
+// RFC 9112 §6.3 and §3.2: a body framed by anything but exactly `chunked` (or by both a length
+// and an encoding), or an HTTP/1.1 request without Host, cannot be delimited safely: the rest
+// of the connection could be read as another request. Answered 400 and closed.
+std::optional<std::string> framing_problem(const RequestHeader& header) {
+  const auto te = header.equal_range(http::field::transfer_encoding);
+  const auto encodings = std::distance(te.first, te.second);
+  if (encodings > 0) {
+    std::string_view value = te.first->value();
+    while (!value.empty() && (value.front() == ' ' || value.front() == '\t'))
+      value.remove_prefix(1);
+    while (!value.empty() && (value.back() == ' ' || value.back() == '\t')) value.remove_suffix(1);
+    if (encodings > 1 || !beast::iequals(value, "chunked"))
+      return "Transfer-Encoding '" + std::string(te.first->value()) +
+             "' is not accepted: send the body with Content-Length, or chunked alone";
+    if (header.find(http::field::content_length) != header.end())
+      return "both Content-Length and Transfer-Encoding are given: send one";
+  }
+  if (header.version() >= 11 && header.find(http::field::host) == header.end())
+    return "an HTTP/1.1 request needs a Host header";
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<Response> Handler::check_header(const RequestHeader& header,
+                                              const ComputeRoom& room) const {
+  if (auto denied = check_access(header)) return denied;
+  return admit_upload(header, room);
+}
+
+std::optional<Response> Handler::check_access(const RequestHeader& header) const {
   const std::string_view target = header.target();
   const std::string_view path = target.substr(0, target.find('?'));
+  if (const auto problem = framing_problem(header))
+    return problem_response(http::status::bad_request, *problem, std::string(path),
+                            header.version(), false);
   // The viewer's static files hold no map data: public, so a browser can load the page
   // and then send the token with its API requests.
   if (path == "/healthz" || ViewerAssets::handles(path) || authorized(header)) return std::nullopt;
@@ -156,7 +191,7 @@ Routed Handler::route(Request&& req) const {
   out.target = std::string(req.target());
   const MapEntry* map = nullptr;
   try {
-    if (auto denied = check_header(req)) {
+    if (auto denied = check_access(req)) {
       out.response = std::move(*denied);
       return out;
     }
@@ -371,6 +406,34 @@ Routed Handler::localize(Request&& req, const MapEntry& map, const Target& targe
     }
   };
   return out;
+}
+
+// An upload to localize is refused from its header when it could only fail: the map, the
+// content type or the compute queue's room, so that its body is never buffered.
+std::optional<Response> Handler::admit_upload(const RequestHeader& header,
+                                              const ComputeRoom& room) const {
+  if (header.method() != http::verb::post) return std::nullopt;
+  const Target target = [&] {
+    try {
+      return parse_target(header.target());
+    } catch (const HttpError&) {
+      return Target{};  // route() answers it
+    }
+  }();
+  if (target.path.rfind("/v1/maps/", 0) != 0 || map_path(target.path).second != "/localize")
+    return std::nullopt;
+  Routed routed;
+  routed.target = target.path;
+  routed.version = header.version();
+  routed.keep_alive = false;  // the body stays unread
+  try {
+    routed.map = &named_map(target.path);
+    upload_boundary(std::string(header[http::field::content_type]));
+  } catch (const HttpError& e) {
+    return problem(e, routed.target, routed.version, false, routed.map);
+  }
+  if (!room.available) return busy(routed, room.capacity);
+  return std::nullopt;
 }
 
 Response Handler::busy(const Routed& routed, std::size_t queue_capacity) const {

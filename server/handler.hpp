@@ -29,6 +29,12 @@ struct HandlerConfig {
   CloudLimits cloud;      ///< decimation limits of the viewer's cloud routes
 };
 
+/// Whether the compute pool would take a job now, and how many may wait in it.
+struct ComputeRoom {
+  bool available = true;
+  std::size_t capacity = 0;
+};
+
 /// Either a response now, or a job producing it (run on the compute pool).
 struct Routed {
   std::optional<Response> response;
@@ -43,9 +49,11 @@ class Handler {
  public:
   Handler(const MapRegistry& maps, Metrics& metrics, HandlerConfig config);
 
-  /// An answer from the header alone, before any body is read (401 without a valid
-  /// token), or nullopt to go on reading.
-  std::optional<Response> check_header(const RequestHeader& header) const;
+  /// An answer from the header alone, before any body is read, or nullopt to go on reading:
+  /// 400 for a body that cannot be delimited, 401 without a valid token, and for an upload
+  /// to localize 404 (no such map), 415 (content type) or 503 (no room in the compute queue).
+  std::optional<Response> check_header(const RequestHeader& header,
+                                       const ComputeRoom& room = {}) const;
 
   /// Routes a complete request; cheap (no decoding of the scan).
   Routed route(Request&& request) const;
@@ -62,6 +70,8 @@ class Handler {
   Routed route_map(Request&& request, const MapEntry& map, const Target& target, Routed& out) const;
   Routed localize(Request&& request, const MapEntry& map, const Target& target) const;
   bool authorized(const RequestHeader& header) const;
+  std::optional<Response> check_access(const RequestHeader& header) const;  // framing, token
+  std::optional<Response> admit_upload(const RequestHeader& header, const ComputeRoom& room) const;
 
   const MapRegistry& maps_;
   Metrics& metrics_;

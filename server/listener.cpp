@@ -7,7 +7,10 @@ namespace adit::server {
 
 Listener::Listener(const SessionContext& context, const tcp::endpoint& endpoint,
                    OnSession on_session)
-    : ctx_(context), acceptor_(net::make_strand(context.ioc)), on_session_(std::move(on_session)) {
+    : ctx_(context),
+      acceptor_(net::make_strand(context.ioc)),
+      pause_(acceptor_.get_executor()),
+      on_session_(std::move(on_session)) {
   acceptor_.open(endpoint.protocol());
   acceptor_.set_option(net::socket_base::reuse_address(true));
   acceptor_.bind(endpoint);
@@ -22,18 +25,35 @@ void Listener::stop() {
   net::post(acceptor_.get_executor(), [self = shared_from_this()] {
     beast::error_code ec;
     self->acceptor_.close(ec);
+    self->pause_.cancel();
   });
 }
 
 void Listener::do_accept() {
-  acceptor_.async_accept(net::make_strand(ctx_.ioc), [self = shared_from_this()](
-                                                         beast::error_code ec, tcp::socket socket) {
-    if (ec == net::error::operation_aborted || !self->acceptor_.is_open()) return;
-    if (!ec) {
-      auto session = std::make_shared<Session>(std::move(socket), self->ctx_);
-      self->on_session_(session);
-      session->start();
-    }
+  acceptor_.async_accept(net::make_strand(ctx_.ioc),
+                         [self = shared_from_this()](beast::error_code ec, tcp::socket socket) {
+                           if (ec == net::error::operation_aborted || !self->acceptor_.is_open())
+                             return;
+                           if (ec) {
+                             // Out of descriptors or memory (EMFILE, ENFILE, ENOBUFS, ENOMEM): the
+                             // pending connection stays queued and accept fails again at once; wait
+                             // for sessions to close.
+                             return self->pause_then_accept();
+                           }
+                           auto session = std::make_shared<Session>(std::move(socket), self->ctx_);
+                           if (self->on_session_(session)) {
+                             session->start();
+                           } else {
+                             session->refuse("too many connections are open; retry shortly");
+                           }
+                           self->do_accept();
+                         });
+}
+
+void Listener::pause_then_accept() {
+  pause_.expires_after(std::chrono::milliseconds(50));
+  pause_.async_wait([self = shared_from_this()](beast::error_code ec) {
+    if (ec || !self->acceptor_.is_open()) return;
     self->do_accept();
   });
 }

@@ -1,6 +1,8 @@
 #pragma once
-// Accepts connections and starts a Session on its own strand for each.
+// Accepts connections and starts a Session on its own strand for each; one that the server
+// does not admit (too many open) is answered 503. Out of descriptors, it waits, not spins.
 
+#include <boost/asio/steady_timer.hpp>
 #include <functional>
 #include <memory>
 
@@ -10,7 +12,8 @@ namespace adit::server {
 
 class Listener : public std::enable_shared_from_this<Listener> {
  public:
-  using OnSession = std::function<void(const std::shared_ptr<Session>&)>;
+  /// Called with each new session; false: not admitted (it is answered 503 and closed).
+  using OnSession = std::function<bool(const std::shared_ptr<Session>&)>;
 
   /// Binds and listens; throws boost::system::system_error (address in use, ...).
   Listener(const SessionContext& context, const tcp::endpoint& endpoint, OnSession on_session);
@@ -21,9 +24,11 @@ class Listener : public std::enable_shared_from_this<Listener> {
 
  private:
   void do_accept();
+  void pause_then_accept();
 
   const SessionContext& ctx_;
   tcp::acceptor acceptor_;
+  net::steady_timer pause_;
   OnSession on_session_;
 };
 

@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
   config.transport.body_limit = o.body_limit;
   config.transport.request_timeout = o.request_timeout;
   config.transport.idle_timeout = o.idle_timeout;
+  config.transport.drain_timeout = o.drain_timeout;
+  config.max_connections = o.max_connections;
   config.handler.token = o.token;
   config.handler.retry_after_s = o.retry_after_s;
   config.handler.viewer.three_root = o.three_root;

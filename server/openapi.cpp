@@ -372,7 +372,9 @@ constexpr const char* kDocument = R"json({
           },
           "hypotheses": {"type": "array", "items": {"$ref": "#/components/schemas/Hypothesis"}},
           "ambiguity_ratio": {"type": "number", "description": "Score of the next distinct pose that fits as tightly as a match must (inlier RMSE within 0.42 of the verification band, quality.measured.band_m) over the best's; 0 when there is none. At 0.85 or more the answer is ambiguous (0.5 when the best fit has a weak direction, 0.6 when only the drift search found it)."},
-          "trajectory_crs": {"type": "array", "items": {"$ref": "#/components/schemas/TimedPose"}, "description": "Present when a trajectory was sent."},
+          "trajectory_crs": {"type": "array", "maxItems": 2000, "items": {"$ref": "#/components/schemas/TimedPose"}, "description": "Present when a trajectory was sent: its poses in the grid (empty when not localized); of a trajectory longer than 2000 poses every trajectory_stride-th and the last."},
+          "trajectory_poses": {"type": "integer", "description": "Present when a trajectory was sent: how many poses it had."},
+          "trajectory_stride": {"type": "integer", "minimum": 1, "description": "Present when a trajectory was sent: trajectory_crs holds every this-th pose (and the last)."},
           "pose_latest_crs": {"allOf": [{"$ref": "#/components/schemas/TimedPose"}], "nullable": true, "description": "Present when a trajectory was sent."},
           "timing_ms": {"type": "object", "required": ["total"], "additionalProperties": {"type": "number"}}
         }

@@ -73,7 +73,7 @@ ParsedOptions parse_options(int argc, const char* const* argv) {
   std::vector<std::string> maps;
   std::string listen = "127.0.0.1:8080";
   double body_limit_mib = static_cast<double>(o.body_limit) / (1024.0 * 1024.0);
-  double request_timeout_s = 120, idle_timeout_s = 30;
+  double request_timeout_s = 120, idle_timeout_s = 30, drain_timeout_s = 10;
   std::string localizer_config;
   auto reader = std::make_shared<LocalizerSectionReader>();
   app.config_formatter(reader);
@@ -116,6 +116,16 @@ ParsedOptions parse_options(int argc, const char* const* argv) {
   app.add_option("--idle-timeout", idle_timeout_s,
                  "Seconds a keep-alive connection may wait for its next request")
       ->capture_default_str();
+  app.add_option("--drain-timeout", drain_timeout_s,
+                 "Seconds after SIGTERM that uploads and answers in transfer may take; a body "
+                 "not received by then is answered 503 (computing jobs finish within their "
+                 "timeout_ms)")
+      ->capture_default_str();
+  app.add_option("--max-connections", o.max_connections,
+                 "Connections open at once; more are answered 503 and closed (0: the "
+                 "descriptor limit, ulimit -n, less an eighth of it kept for the rest)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
   app.add_option("--retry-after", o.retry_after_s, "Retry-After seconds sent with a 503")
       ->capture_default_str()
       ->check(CLI::Range(1, 3600));
@@ -145,6 +155,7 @@ ParsedOptions parse_options(int argc, const char* const* argv) {
     if (o.body_limit == 0) throw std::invalid_argument("--body-limit-mib is below one byte");
     o.request_timeout = seconds_to_ms(request_timeout_s, "--request-timeout");
     o.idle_timeout = seconds_to_ms(idle_timeout_s, "--idle-timeout");
+    o.drain_timeout = seconds_to_ms(drain_timeout_s, "--drain-timeout");
     if (o.token.empty()) {
       if (const char* env = std::getenv("ADIT_TOKEN")) o.token = env;
     }

@@ -28,8 +28,10 @@ struct ServerOptions {
   std::size_t queue = 8;                          ///< localize jobs waiting for a worker before 503
   std::chrono::milliseconds request_timeout{std::chrono::seconds(120)};  ///< to receive a request
   std::chrono::milliseconds idle_timeout{std::chrono::seconds(30)};      ///< keep-alive wait
-  int retry_after_s = 2;  ///< Retry-After of a 503, seconds
-  std::string token;      ///< bearer token required on every route but /healthz; empty: none
+  std::chrono::milliseconds drain_timeout{std::chrono::seconds(10)};     ///< after SIGTERM
+  std::size_t max_connections = 0;  ///< open at once (0: from the descriptor limit)
+  int retry_after_s = 2;            ///< Retry-After of a 503, seconds
+  std::string token;  ///< bearer token required on every route but /healthz; empty: none
   std::filesystem::path three_root = "/usr/share/javascript/three";  ///< three.js for the viewer
   /// Every map's Localizer: defaults, then the --config file's [localizer] section, then
   /// --localizer-config FILE (docs/configuration.md).

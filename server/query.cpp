@@ -70,6 +70,8 @@ double parse_double(std::string_view v, const std::string& name) {
 }
 
 localize::Prior make_prior(const double (&v)[4]) {
+  for (const double x : v)
+    if (!std::isfinite(x)) bad("prior: E, N, H and R must be finite numbers (grid metres)");
   if (!(v[3] > 0)) bad("prior: the radius R must be positive (metres)");
   localize::Prior p;
   p.grid = Eigen::Vector3d(v[0], v[1], v[2]);
@@ -158,7 +160,7 @@ void apply_options_json(std::string_view text, LocalizeRequest& request) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // syntax, or a number beyond double (1e400)
     bad(std::string("options: not valid JSON: ") + e.what());
   }
   if (!j.is_object()) bad("options: expected a JSON object");

@@ -117,9 +117,15 @@ json result_json(const localize::LocalizationResult& r, bool with_trajectory,
            {"ambiguity_ratio", num(r.ambiguity_ratio)},
            {"timing_ms", std::move(timing)}};
   if (with_trajectory) {
+    const std::size_t n = r.trajectory.size();
+    const std::size_t stride =
+        n <= kMaxEchoedPoses ? 1 : (n + kMaxEchoedPoses - 2) / (kMaxEchoedPoses - 1);
     json traj = json::array();
-    for (const auto& p : r.trajectory) traj.push_back(timed_pose_json(p));
+    for (std::size_t i = 0; i < n; i += stride) traj.push_back(timed_pose_json(r.trajectory[i]));
+    if (n > 0 && (n - 1) % stride != 0) traj.push_back(timed_pose_json(r.trajectory.back()));
     out["trajectory_crs"] = std::move(traj);
+    out["trajectory_poses"] = n;
+    out["trajectory_stride"] = stride;
     out["pose_latest_crs"] = r.latest ? timed_pose_json(*r.latest) : json(nullptr);
   }
   return out;

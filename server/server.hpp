@@ -23,6 +23,9 @@ struct ServerConfig {
   int io_threads = 2;
   int workers = 1;
   std::size_t queue = 8;
+  /// Connections open at once; more are answered 503 and closed (0: the process's descriptor
+  /// limit less a reserve for maps, logs and the listener).
+  std::size_t max_connections = 0;
   TransportConfig transport;
   HandlerConfig handler;
 };
@@ -43,9 +46,11 @@ class Server {
   void stop();
 
   Metrics& metrics() { return metrics_; }
+  /// The connection cap in force (ServerConfig::max_connections, or from the descriptor limit).
+  std::size_t max_connections() const { return max_connections_; }
 
  private:
-  void track(const std::shared_ptr<Session>& session);
+  bool track(const std::shared_ptr<Session>& session);
 
   ServerConfig config_;
   Metrics metrics_;
@@ -57,6 +62,7 @@ class Server {
   std::unique_ptr<net::signal_set> signals_;
   std::mutex mutex_;
   std::vector<std::weak_ptr<Session>> sessions_;
+  std::size_t max_connections_ = 0;
   bool stopping_ = false;
 };
 

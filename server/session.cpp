@@ -1,5 +1,6 @@
 #include "session.hpp"
 
+#include <algorithm>
 #include <boost/asio/dispatch.hpp>
 #include <boost/asio/post.hpp>
 
@@ -18,7 +19,7 @@ bool closed_by_peer(const beast::error_code& ec) {
 }  // namespace
 
 Session::Session(tcp::socket&& socket, const SessionContext& context)
-    : stream_(std::move(socket)), ctx_(context) {}
+    : stream_(std::move(socket)), ctx_(context), timer_(stream_.get_executor()) {}
 
 void Session::start() {
   net::dispatch(stream_.get_executor(), [self = shared_from_this()] { self->do_read(); });
@@ -26,9 +27,45 @@ void Session::start() {
 
 void Session::stop() {
   net::post(stream_.get_executor(), [self = shared_from_this()] {
+    if (self->stopping_) return;
     self->stopping_ = true;
-    if (self->state_ == State::idle) self->close();
+    self->drain_deadline_ = Clock::now() + self->ctx_.transport.drain_timeout;
+    if (self->state_ == State::idle) return self->close();
+    // A body or a response still in transfer at the deadline is cut off (the body answered
+    // 503); a computing job's answer is written within what is left of it.
+    if (self->state_ == State::reading_body || self->state_ == State::writing)
+      self->arm(std::min(self->deadline_, self->drain_deadline_));
   });
+}
+
+// The current read's or write's deadline on the session's own timer: the stream's own
+// expiry would close the socket, and a timed-out client is told 408 (or 503) first.
+void Session::arm(Clock::time_point deadline) {
+  deadline_ = deadline;
+  expired_ = false;
+  timer_.expires_at(deadline);
+  timer_.async_wait([self = shared_from_this()](beast::error_code ec) {
+    if (ec || self->state_ == State::closed) return;
+    self->expired_ = true;
+    self->stream_.cancel();
+  });
+}
+
+void Session::refuse(const std::string& detail) {
+  net::dispatch(stream_.get_executor(), [self = shared_from_this(), detail] {
+    self->stopping_ = true;
+    self->drain_deadline_ = Clock::now() + std::chrono::seconds(2);
+    Response res = problem_response(http::status::service_unavailable, detail, "", 11, false);
+    res.set(http::field::retry_after, "1");
+    self->send(std::move(res));
+  });
+}
+
+std::chrono::steady_clock::duration Session::limit(std::chrono::milliseconds d) const {
+  if (!stopping_) return d;
+  // What is left of the drain deadline, but a last answer gets a second to be written.
+  const Clock::duration floor = std::min<Clock::duration>(d, std::chrono::seconds(1));
+  return std::clamp<Clock::duration>(drain_deadline_ - Clock::now(), floor, d);
 }
 
 void Session::do_read() {
@@ -37,7 +74,7 @@ void Session::do_read() {
   parser_.emplace();
   parser_->body_limit(ctx_.transport.body_limit);
   parser_->header_limit(static_cast<std::uint32_t>(ctx_.transport.header_limit));
-  stream_.expires_after(ctx_.transport.idle_timeout);
+  arm(Clock::now() + ctx_.transport.idle_timeout);
   http::async_read_header(
       stream_, buffer_, *parser_,
       [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_header(ec); });
@@ -52,16 +89,20 @@ void Session::on_header(beast::error_code ec) {
                         "the request header is larger than " +
                             std::to_string(ctx_.transport.header_limit) + " bytes");
     }
-    if (closed_by_peer(ec)) return close();
+    if (expired_ && parser_->got_some())
+      return fail_early(http::status::request_timeout,
+                        "the request header did not arrive within the idle timeout");
+    if (closed_by_peer(ec)) return close();  // idle keep-alive timeout (expired_) included
     return fail_early(http::status::bad_request, "malformed HTTP request: " + ec.message());
   }
   state_ = State::reading_body;
   started_ = Clock::now();
   ctx_.metrics.request_started();
   counted_ = true;
-  stream_.expires_after(ctx_.transport.request_timeout);
+  arm(Clock::now() + limit(ctx_.transport.request_timeout));
   const auto& header = parser_->get();
-  if (auto denied = ctx_.handler.check_header(header)) {
+  if (auto denied = ctx_.handler.check_header(
+          header, ComputeRoom{ctx_.pool.has_room(), ctx_.pool.capacity()})) {
     denied->keep_alive(false);  // the body stays unread
     return send(std::move(*denied));
   }
@@ -93,7 +134,14 @@ void Session::on_body(beast::error_code ec) {
   if (state_ == State::closed) return;
   if (ec) {
     if (ec == http::error::body_limit) return fail_body_too_large();
-    if (closed_by_peer(ec)) return close();  // stalled (timeout) or gone mid-body
+    if (expired_ && stopping_)
+      return fail_early(http::status::service_unavailable,
+                        "the server is shutting down and the request body had not arrived "
+                        "within its drain timeout; send it again");
+    if (expired_)  // stalled: told why, then closed
+      return fail_early(http::status::request_timeout,
+                        "the request body did not arrive within the request timeout");
+    if (closed_by_peer(ec)) return close();  // gone mid-body
     return fail_early(http::status::bad_request, "malformed HTTP request body: " + ec.message());
   }
   dispatch();
@@ -103,7 +151,7 @@ void Session::dispatch() {
   Routed routed = ctx_.handler.route(parser_->release());
   if (routed.response) return send(std::move(*routed.response));
   state_ = State::computing;
-  stream_.expires_never();  // the job has its own budget (timeout_ms)
+  timer_.cancel();  // the job has its own budget (timeout_ms)
   auto self = shared_from_this();
   auto guard = net::make_work_guard(ctx_.ioc);  // keeps run() alive until the answer is posted
   const bool queued = ctx_.pool.try_submit([self, job = routed.job, guard]() mutable {
@@ -120,7 +168,8 @@ void Session::send(Response response) {
   state_ = State::writing;
   if (stopping_) response.keep_alive(false);
   response_ = std::make_shared<Response>(std::move(response));
-  stream_.expires_after(ctx_.transport.request_timeout);
+  // A stopping server gives it what is left of its drain (at least a second).
+  arm(Clock::now() + limit(ctx_.transport.request_timeout));
   const bool close_after = response_->need_eof();
   http::async_write(stream_, *response_,
                     [self = shared_from_this(), close_after](beast::error_code ec, std::size_t) {
@@ -181,6 +230,7 @@ void Session::close() {
   if (state_ == State::closed) return;
   finish_request();
   state_ = State::closed;
+  timer_.cancel();
   beast::error_code ec;
   stream_.socket().shutdown(tcp::socket::shutdown_both, ec);
   stream_.close();

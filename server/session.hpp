@@ -6,6 +6,7 @@
 
 #include <array>
 #include <boost/asio/io_context.hpp>
+#include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <chrono>
@@ -28,6 +29,9 @@ struct TransportConfig {
   std::size_t header_limit = 16 * 1024;                                  ///< bytes
   std::chrono::milliseconds request_timeout{std::chrono::seconds(120)};  ///< body + response
   std::chrono::milliseconds idle_timeout{std::chrono::seconds(30)};      ///< waiting for a request
+  /// After stop(), a request still being received or answered gets at most this long; then
+  /// it is answered 503 (or dropped mid-write) so that a trickling client cannot hold the exit.
+  std::chrono::milliseconds drain_timeout{std::chrono::seconds(10)};
 };
 
 /// What every session of a server shares; owned by the Server.
@@ -44,8 +48,10 @@ class Session : public std::enable_shared_from_this<Session> {
   Session(tcp::socket&& socket, const SessionContext& context);
   void start();
   /// Graceful stop: closes the connection now if it waits for a request, else after the
-  /// response in progress. Thread-safe.
+  /// response in progress, within the drain timeout. Thread-safe.
   void stop();
+  /// Answers 503 (too many connections) and closes, reading nothing. Thread-safe.
+  void refuse(const std::string& detail);
 
  private:
   enum class State { idle, reading_body, computing, writing, closed };
@@ -64,6 +70,9 @@ class Session : public std::enable_shared_from_this<Session> {
   void drain();
   void close();
   void finish_request();
+  void arm(Clock::time_point deadline);
+  /// `d`, or less once stopping: what is left of the drain deadline.
+  std::chrono::steady_clock::duration limit(std::chrono::milliseconds d) const;
 
   beast::tcp_stream stream_;
   beast::flat_buffer buffer_;
@@ -76,6 +85,10 @@ class Session : public std::enable_shared_from_this<Session> {
   bool stopping_ = false;
   bool counted_ = false;  ///< request_started() was called for the current request
   Clock::time_point started_;
+  Clock::time_point drain_deadline_;  ///< set by stop()
+  Clock::time_point deadline_;        ///< of the read or write in progress
+  net::steady_timer timer_;           ///< fires at deadline_
+  bool expired_ = false;              ///< timer_ fired: the operation was cancelled
 };
 
 }  // namespace adit::server

@@ -23,6 +23,7 @@ class ServerProcess {
   ServerProcess& operator=(const ServerProcess&) = delete;
 
   unsigned short port() const { return port_; }
+  pid_t pid() const { return pid_; }
   std::string url() const { return "http://127.0.0.1:" + std::to_string(port_); }
   /// Sends SIGTERM and waits; returns the exit code (-1 when killed by a signal or after
   /// `timeout_s`, when it is killed).

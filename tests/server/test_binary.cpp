@@ -3,9 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <thread>
 
@@ -181,14 +185,15 @@ TEST(ServerBinary, SigtermFinishesARequestInProgressThenExits0) {
   RawConnection idle(server.port());
   RawConnection uploading(server.port());
   const std::string body = "1 2 3\n4 5 6\n";
-  uploading.send(raw_header("/v1/maps/demo/localize", body.size()) + body.substr(0, 6));
+  // A route that reads the whole body before it answers (405: /v1/maps is GET only).
+  uploading.send(raw_header("/v1/maps", body.size()) + body.substr(0, 6));
   EXPECT_EQ(http_request(server.port(), "GET", "/healthz").status, 200);  // both accepted
   server.signal_terminate();
   EXPECT_TRUE(idle.closed_by_peer(5000ms));  // waiting for a request: closed at once
   EXPECT_TRUE(server.running());             // the upload in progress holds the exit
   uploading.send(body.substr(6));
   const std::string raw = uploading.read_all(5000ms);
-  EXPECT_EQ(status_of(raw), 404) << raw;  // answered in full (the map is unknown)
+  EXPECT_EQ(status_of(raw), 405) << raw;  // answered in full
   EXPECT_NE(raw.find("Connection: close"), std::string::npos) << raw;
   EXPECT_EQ(server.terminate(20), 0) << server.output();
 }
@@ -239,6 +244,64 @@ TEST(ServerBinary, HelpLocalizerListsTheSettings) {
   for (const char* name : {"| `verdict.min_score` | `0.35` |", "| `turn_probe_m` | `0.5,1` |",
                            "| `icp_fine_kernel` | `cauchy` |"})
     EXPECT_NE(r.out.find(name), std::string::npos) << name;
+}
+
+TEST(ServerBinary, SigtermDrainDeadlineEndsAStalledUploadWith503) {
+  // Without the drain deadline the stalled upload would hold the exit for the whole request
+  // timeout (60 s here).
+  ServerProcess server({"--request-timeout", "60", "--drain-timeout", "1"});
+  RawConnection stalled(server.port());
+  stalled.send(raw_header("/v1/maps", 1000) + "1 2 3\n");
+  EXPECT_EQ(http_request(server.port(), "GET", "/healthz").status, 200);  // accepted
+  server.signal_terminate();
+  const std::string raw = stalled.read_all(15000ms);
+  EXPECT_EQ(status_of(raw), 503) << raw;
+  EXPECT_NE(raw.find("shutting down"), std::string::npos) << raw;
+  EXPECT_EQ(server.terminate(15), 0) << server.output();
+}
+
+TEST(ServerBinary, OutOfDescriptorsItWaitsAndAnswers503) {
+  // 64 descriptors, 80 idle connections: the cap (64 less a reserve of 16) answers the rest
+  // 503, the accept loop does not spin on EMFILE, and the server still answers.
+  rlimit saved{};
+  ASSERT_EQ(::getrlimit(RLIMIT_NOFILE, &saved), 0);
+  rlimit low = saved;
+  low.rlim_cur = 64;
+  ASSERT_EQ(::setrlimit(RLIMIT_NOFILE, &low), 0);
+  std::unique_ptr<ServerProcess> server;
+  try {
+    server = std::make_unique<ServerProcess>(std::vector<std::string>{});  // inherits 64
+  } catch (...) {
+    ::setrlimit(RLIMIT_NOFILE, &saved);
+    throw;
+  }
+  ASSERT_EQ(::setrlimit(RLIMIT_NOFILE, &saved), 0);
+  const auto cpu_s = [&] {  // utime + stime of the server, seconds
+    std::ifstream in("/proc/" + std::to_string(server->pid()) + "/stat");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::istringstream fields(text.substr(text.rfind(')') + 2));
+    std::string f;
+    double ticks = 0;
+    for (int i = 3; i <= 15 && fields >> f; ++i)
+      if (i == 14 || i == 15) ticks += std::stod(f);
+    return ticks / static_cast<double>(::sysconf(_SC_CLK_TCK));
+  };
+  std::vector<std::unique_ptr<RawConnection>> idle;
+  for (int i = 0; i < 80; ++i) idle.push_back(std::make_unique<RawConnection>(server->port()));
+  std::this_thread::sleep_for(500ms);
+  const double before = cpu_s();
+  std::this_thread::sleep_for(2000ms);
+  EXPECT_LT(cpu_s() - before, 0.5) << "the accept loop spins";
+  bool refused = false;  // one of the last connections, past the cap, was told why
+  for (std::size_t i = idle.size(); i-- > 48 && !refused;) {
+    const std::string raw = idle[i]->read_all(3000ms);
+    refused = status_of(raw) == 503 && raw.find("too many connections") != std::string::npos;
+  }
+  EXPECT_TRUE(refused);
+  idle.clear();  // the descriptors come back: the server answers again
+  std::this_thread::sleep_for(500ms);
+  EXPECT_EQ(http_request(server->port(), "GET", "/healthz").status, 200);
+  EXPECT_EQ(server->terminate(), 0) << server->output();
 }
 
 TEST(ServerBinary, ConfigFileNamesMaps) {

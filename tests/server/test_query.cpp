@@ -85,9 +85,12 @@ TEST(Query, OptionsJson) {
   LocalizeRequest s;
   apply_options_json(R"({"prior": "10,20,30,40", "format": "xyz"})", s);
   EXPECT_DOUBLE_EQ(s.options.prior->grid.y(), 20);
-  for (const char* text : {"{not json", "[1,2]", R"({"gravity_aligned": "true"})",
-                           R"({"prior": [1,2,3]})", R"({"max_hypotheses": 2.5})",
-                           R"({"unknown": 1})", R"({"zone": 5})", "", R"({"timeout_ms": 0})"}) {
+  for (const char* text :
+       {"{not json", "[1,2]", R"({"gravity_aligned": "true"})", R"({"prior": [1,2,3]})",
+        R"({"max_hypotheses": 2.5})", R"({"unknown": 1})", R"({"zone": 5})", "",
+        R"({"timeout_ms": 0})",
+        // numbers beyond a double: json's out_of_range, not only parse_error
+        R"({"prior": [1e400, 0, 0, 1]})", R"({"tolerance_m": -1e999})", R"({"seed": 1e400})"}) {
     LocalizeRequest t;
     EXPECT_EQ(status_of([&] { apply_options_json(text, t); }), 400) << text;
   }

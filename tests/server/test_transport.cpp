@@ -112,12 +112,18 @@ TEST_F(TransportTest, StalledClientIsDroppedWhileOthersAreServed) {
   // no job is queued before the body is complete).
   EXPECT_EQ(localize("demo", test::xyz_scan(12)).status, 200);
   EXPECT_EQ(get_status("/healthz"), 200);
-  // The request timeout (1 s) closes the stalled connection.
-  EXPECT_TRUE(stalled.closed_by_peer(5000ms));
+  // The request timeout (1 s) answers the stalled connection 408 and closes it.
+  const std::string raw = stalled.read_all(5000ms);
+  EXPECT_EQ(test::status_of(raw), 408) << raw;
+  EXPECT_NE(raw.find("Connection: close"), std::string::npos) << raw;
   EXPECT_EQ(get_status("/healthz"), 200);
-  // An idle keep-alive connection that never sends a request is closed too (1.5 s).
+  // An idle keep-alive connection that never sends a request is closed without an answer
+  // (1.5 s); one that stops inside its header is told 408.
   test::RawConnection idle(port_);
-  EXPECT_TRUE(idle.closed_by_peer(6000ms));
+  test::RawConnection partial(port_);
+  partial.send("GET /healthz HTTP/1.1\r\nHo");
+  EXPECT_EQ(idle.read_all(6000ms), "");
+  EXPECT_EQ(test::status_of(partial.read_all(6000ms)), 408);
 }
 
 TEST_F(TransportTest, MalformedHttpGets400) {
@@ -129,6 +135,57 @@ TEST_F(TransportTest, MalformedHttpGets400) {
   d.send("POST /v1/maps/demo/localize HTTP/1.1\r\nHost: t\r\nContent-Length: abc\r\n\r\n");
   EXPECT_EQ(test::status_of(d.read_all(3000ms)), 400);
   EXPECT_EQ(get_status("/healthz"), 200);
+}
+
+TEST_F(TransportTest, BodiesFramedByAnythingButChunkedOrLengthGet400AndClose) {
+  // RFC 9112 §6.3: otherwise the body's bytes would be read as the next pipelined request.
+  start();
+  const std::string smuggled = "GET /v1/maps HTTP/1.1\r\nHost: t\r\n\r\n";
+  for (const char* te : {"gzip", "identity", "chunked, gzip", "gzip, chunked",
+                         "chunked\r\n"
+                         "Transfer-Encoding: chunked"}) {
+    test::RawConnection c(port_);
+    c.send(std::string("POST /v1/maps/demo/localize HTTP/1.1\r\nHost: t\r\nTransfer-Encoding: ") +
+           te + "\r\n\r\n" + smuggled);
+    const std::string raw = c.read_all(3000ms);
+    EXPECT_EQ(test::status_of(raw), 400) << te << ": " << raw;
+    EXPECT_EQ(raw.find("HTTP/1.1", 5), std::string::npos) << te << ": a second answer: " << raw;
+    EXPECT_NE(raw.find("Connection: close"), std::string::npos) << te << ": " << raw;
+  }
+  test::RawConnection both(port_);
+  both.send(
+      "POST /v1/maps/demo/localize HTTP/1.1\r\nHost: t\r\nContent-Length: 5\r\n"
+      "Transfer-Encoding: chunked\r\n\r\n0\r\n\r\n" +
+      smuggled);
+  const std::string raw = both.read_all(3000ms);
+  EXPECT_EQ(test::status_of(raw), 400) << raw;
+  EXPECT_EQ(raw.find("HTTP/1.1", 5), std::string::npos) << raw;
+}
+
+TEST_F(TransportTest, UploadsThatCanOnlyFailAreRefusedFromTheirHeader) {
+  // No body follows: an answer that waited for it would come only at the request timeout.
+  start();
+  const auto header_only = [&](const std::string& target, const std::string& type) {
+    test::RawConnection c(port_);
+    c.send("POST " + target + " HTTP/1.1\r\nHost: t\r\nContent-Type: " + type +
+           "\r\nContent-Length: 60000\r\n\r\n");
+    const std::string raw = c.read_all(3000ms);
+    EXPECT_NE(raw.find("Connection: close"), std::string::npos) << raw;
+    return test::status_of(raw);
+  };
+  EXPECT_EQ(header_only("/v1/maps/demo/localize", "text/plain"), 415);
+  EXPECT_EQ(header_only("/v1/maps/nowhere/localize", "application/octet-stream"), 404);
+  EXPECT_EQ(get_status("/healthz"), 200);
+}
+
+TEST_F(TransportTest, Http11WithoutHostGets400) {
+  start();
+  test::RawConnection c(port_);
+  c.send("GET /healthz HTTP/1.1\r\n\r\n");
+  EXPECT_EQ(test::status_of(c.read_all(3000ms)), 400);
+  test::RawConnection old(port_);
+  old.send("GET /healthz HTTP/1.0\r\n\r\n");
+  EXPECT_EQ(test::status_of(old.read_all(3000ms)), 200);
 }
 
 TEST_F(TransportTest, KeepAliveServesSeveralRequestsOnOneConnection) {
@@ -168,13 +225,17 @@ TEST_F(TransportTest, FullQueueGets503WithRetryAfter) {
   EXPECT_EQ(third.status, 503);
   EXPECT_EQ(third.header("retry-after"), "3");
   EXPECT_EQ(third.json()["map"], "demo");
+  // Told from the header, before the body is sent.
+  test::RawConnection header_only(port_);
+  header_only.send(raw_header("/v1/maps/demo/localize", 60000));
+  EXPECT_EQ(test::status_of(header_only.read_all(3000ms)), 503);
   // Health and metadata do not need the pool.
   EXPECT_EQ(get_status("/v1/maps/demo"), 200);
   gate_.release();
   EXPECT_EQ(first.get().status, 200);
   EXPECT_EQ(second.get().status, 200);
   const std::string after = test::http_request(port_, "GET", "/metrics").body;
-  EXPECT_NE(after.find("adit_http_requests_total{status=\"503\"} 1"), std::string::npos);
+  EXPECT_NE(after.find("adit_http_requests_total{status=\"503\"} 2"), std::string::npos) << after;
   EXPECT_NE(after.find("stage=\"registration\""), std::string::npos);
 }
 

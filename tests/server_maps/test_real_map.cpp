@@ -20,6 +20,8 @@
 #include "adit/map/package.hpp"
 #include "http_client.hpp"
 #include "openapi.hpp"
+#include "request_builders.hpp"
+#include "result_json.hpp"
 #include "schema_check.hpp"
 #include "server_process.hpp"
 
@@ -267,6 +269,40 @@ TEST_F(RealMapTest, LocalizerSettingsComeFromTheConfigFiles) {
   EXPECT_FALSE(r.json()["localized"].get<bool>()) << r.body;
   EXPECT_EQ(r.json()["reason"], "no_overlap") << r.body;
   EXPECT_EQ(strict.terminate(60), 0) << strict.output();
+}
+
+TEST_F(RealMapTest, LongTrajectoriesAreEchoedDecimatedAndFarOnesRefused) {
+  // 100 000 poses (2.6 MB of TUM): the answer echoes at most 2000 of them, and says so.
+  const Scan scan = cut_scan(*surfaces_, {24, 0, 1.5}, 9.0, 35.0);
+  const auto file = *dir_ / "echo.pcd";
+  io::write_cloud(file, scan.cloud, io::Format::pcd);
+  std::string tum;
+  const int n = 100000;
+  for (int i = 0; i < n; ++i)
+    tum += std::to_string(i * 0.001) + " " + std::to_string(i * 1e-6) + " 0 0 0 0 0 1\n";
+  const auto send = [&](const std::string& trajectory) {
+    return test::http_request(server_->port(), "POST", "/v1/maps/junction/localize",
+                              test::multipart_body("bb", {{"scan", read_bytes(file), "echo.pcd"},
+                                                          {"trajectory", trajectory, "echo.tum"}}),
+                              "multipart/form-data; boundary=bb");
+  };
+  const auto r = send(tum);
+  ASSERT_EQ(r.status, 200) << r.body.substr(0, 2000);
+  expect_valid(r, "/v1/maps/{map}/localize", "post");
+  const json j = r.json();
+  ASSERT_TRUE(check_pose(j, scan, "long trajectory"));
+  EXPECT_EQ(j["trajectory_poses"], n);
+  const json& echoed = j["trajectory_crs"];
+  EXPECT_LE(echoed.size(), 2000u);  // server::kMaxEchoedPoses, as documented in the API
+  EXPECT_GT(echoed.size(), 1000u);
+  const auto stride = j["trajectory_stride"].get<std::size_t>();
+  EXPECT_NEAR(echoed[1]["t"].get<double>(), static_cast<double>(stride) * 0.001, 1e-9);
+  EXPECT_NEAR(echoed.back()["t"].get<double>(), (n - 1) * 0.001, 1e-9);
+  EXPECT_LT(r.body.size(), std::size_t{4} << 20);
+  // A pose a thousand kilometres from the scan is not in the scan's frame: 422, named.
+  const auto far = send("0 0 0 0 0 0 0 1\n1 1000000 0 0 0 0 0 1\n");
+  EXPECT_EQ(far.status, 422) << far.body;
+  EXPECT_NE(far.body.find("trajectory pose 1"), std::string::npos) << far.body;
 }
 
 TEST_F(RealMapTest, ScanFromElsewhereIsNotLocalized) {
