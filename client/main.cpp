@@ -4,6 +4,7 @@
 // server's 4xx), 1 server or network error.
 
 #include <unistd.h>
+#include <csignal>
 
 #include <CLI/CLI.hpp>
 #include <cstdlib>
@@ -12,6 +13,8 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "adit/io/atomic_write.hpp"
+#include "adit/io/write.hpp"
 #include "cmd_scan.hpp"
 #include "http.hpp"
 #include "report.hpp"
@@ -55,9 +58,12 @@ int run_localize(const std::string& server, const LocalizeArgs& args, const std:
     throw NetworkError(std::string("the server's answer is not JSON: ") + e.what());
   }
   if (!out_file.empty()) {
-    std::ofstream out(out_file);
-    out << result.dump(2) << "\n";
-    if (!out) throw UsageError("-o " + out_file + ": cannot write");
+    try {
+      adit::io::write_atomically(out_file,
+                                 [&](std::ostream& out) { out << result.dump(2) << "\n"; });
+    } catch (const adit::io::WriteError& e) {
+      throw UsageError(std::string("-o ") + e.what());
+    }
   }
   if (json_out) {
     std::cout << result.dump(2) << "\n";
@@ -102,6 +108,8 @@ int run_maps(const std::string& server, const std::string& token, bool json_out,
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A write past `ulimit -f` then fails with EFBIG, an error naming the file, not a kill.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"adit: find where a LiDAR scan is in a mine's survey grid, using an adit-server."};
   app.require_subcommand(1);
   std::string server = "http://127.0.0.1:8080";

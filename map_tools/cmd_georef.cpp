@@ -15,6 +15,7 @@
 #include "adit/fixed.hpp"
 #include "adit/geo/georef.hpp"
 #include "adit/geo/wkt.hpp"
+#include "adit/io/atomic_write.hpp"
 #include "adit/io/read.hpp"
 #include "adit/io/tum.hpp"
 #include "adit/io/write.hpp"
@@ -102,9 +103,7 @@ nlohmann::json report_json(const GeorefOptions& o, const geo::Crs& crs, const ge
           {"points", points}};
 }
 
-void write_residual_csv(const std::string& path, const geo::GeorefResult& r) {
-  std::ofstream out(path);
-  if (!out) throw io::WriteError(path + ": cannot open for writing");
+void residual_csv(std::ostream& out, const geo::GeorefResult& r) {
   out << "id,role,dE,dN,dH,d3d,loo_dE,loo_dN,loo_dH,loo_d3d\n";
   for (const auto& p : r.points) {
     out << p.id << ',' << (p.check ? "check" : (p.outlier ? "outlier" : "control"));
@@ -117,7 +116,10 @@ void write_residual_csv(const std::string& path, const geo::GeorefResult& r) {
     }
     out << '\n';
   }
-  if (!out) throw io::WriteError(path + ": write failed");
+}
+
+void write_residual_csv(const std::string& path, const geo::GeorefResult& r) {
+  io::write_atomically(path, [&](std::ostream& out) { residual_csv(out, r); });
 }
 
 void print_report(const geo::Crs& crs, const geo::GeorefResult& r) {
@@ -212,9 +214,7 @@ int run_georef(const GeorefOptions& o) {
     std::cout << "  wrote " << traj.size() << " georeferenced poses to " << o.trajectory_out
               << '\n';
   }
-  std::ofstream out(o.report);
-  out << report.dump(2) << '\n';
-  if (!out) throw io::WriteError(o.report + ": write failed");
+  io::write_atomically(o.report, [&](std::ostream& out) { out << report.dump(2) << '\n'; });
   std::cout << "  report " << o.report << ", residuals " << csv << '\n';
   return ok;
 }

@@ -1,6 +1,7 @@
 // adit-map: tools for the people who build and check mine maps.
 
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <exception>
 #include <iostream>
 
@@ -8,6 +9,8 @@
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
+  // A write past `ulimit -f` then fails with EFBIG, an error naming the file, not a kill.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{
       "adit-map: build, georeference, pack and inspect the point cloud maps that Adit "
       "localizes against."};

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "adit/io/atomic_write.hpp"
 #include "adit/io/coordinate_limits.hpp"
 #include "adit/io/mapped_file.hpp"
 #include "adit/io/write.hpp"
@@ -87,10 +88,7 @@ void write_tum(std::ostream& out, const Trajectory& trajectory) {
 }
 
 void write_tum(const std::filesystem::path& path, const Trajectory& trajectory) {
-  std::ofstream out(path);
-  if (!out) throw WriteError(path.string() + ": cannot open for writing");
-  write_tum(out, trajectory);
-  if (!out) throw WriteError(path.string() + ": write failed");
+  write_atomically(path, [&](std::ostream& out) { write_tum(out, trajectory); });
 }
 
 }  // namespace adit::io

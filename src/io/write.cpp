@@ -1,6 +1,6 @@
 #include "adit/io/write.hpp"
 
-#include <fstream>
+#include "adit/io/atomic_write.hpp"
 
 #include "formats.hpp"
 
@@ -9,13 +9,10 @@ namespace adit::io {
 void write_cloud(const std::filesystem::path& path, const PointCloud& cloud, Format format,
                  const WriteOptions& options) {
   check_consistent(cloud);
-  // Write to a temporary name and rename, so a failed write never leaves half a file
-  // under the requested name.
-  std::filesystem::path tmp = path;
-  tmp += ".part";
-  try {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw WriteError(path.string() + ": cannot open for writing");
+  if (format == Format::laz || format == Format::e57)
+    throw WriteError(path.string() + ": writing " + std::string(format_name(format)) +
+                     " is not supported; write LAS, PLY, PCD or XYZ");
+  write_atomically(path, [&](std::ostream& out) {
     switch (format) {
       case Format::pcd:
         detail::write_pcd(out, cloud, options.pcd);
@@ -26,22 +23,11 @@ void write_cloud(const std::filesystem::path& path, const PointCloud& cloud, For
       case Format::las:
         detail::write_las(out, cloud, options);
         break;
-      case Format::xyz:
+      default:
         detail::write_xyz(out, cloud);
         break;
-      case Format::laz:
-      case Format::e57:
-        throw WriteError(path.string() + ": writing " + std::string(format_name(format)) +
-                         " is not supported; write LAS, PLY, PCD or XYZ");
     }
-    out.flush();
-    if (!out) throw WriteError(path.string() + ": write failed (disk full?)");
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw;
-  }
-  std::filesystem::rename(tmp, path);
+  });
 }
 
 void write_cloud(const std::filesystem::path& path, const PointCloud& cloud,

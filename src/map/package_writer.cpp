@@ -2,10 +2,12 @@
 #include <array>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <nlohmann/json.hpp>
+#include <ostream>
 
 #include "adit/geo/wkt.hpp"
+#include "adit/io/atomic_write.hpp"
+#include "adit/io/write.hpp"
 #include "adit/map/crc32c.hpp"
 #include "package_format.hpp"
 #include "zones_json.hpp"
@@ -149,7 +151,7 @@ Layout lay_out(const std::vector<Section>& sections, const std::string& json) {
 }
 
 // The file as laid out, with its footer (the CRC of all before it), to `out`.
-void put_file(std::ofstream& out, const Layout& l, const std::string& json,
+void put_file(std::ostream& out, const Layout& l, const std::string& json,
               const std::vector<Section>& sections) {
   std::uint32_t file_crc = 0;
   std::uint64_t written = 0;
@@ -202,21 +204,12 @@ void write_package(const std::filesystem::path& path, const MapContents& c) {
   const std::string json = header_json(c, crs, !index_bytes.empty());
   const Layout layout = lay_out(sections, json);
 
-  // To a temporary file beside the target, renamed over it once complete.
-  std::filesystem::path tmp = path;
-  tmp += ".part";
+  // Crash-safe: beside the target, flushed to disk, renamed over it once complete.
   try {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw PackageError(path.string() + ": cannot open for writing");
-    put_file(out, layout, json, sections);
-    out.flush();
-    if (!out) throw PackageError(path.string() + ": write failed (disk full?)");
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw;
+    io::write_atomically(path, [&](std::ostream& out) { put_file(out, layout, json, sections); });
+  } catch (const io::WriteError& e) {
+    throw PackageError(e.what());
   }
-  std::filesystem::rename(tmp, path);
 }
 
 }  // namespace adit::map

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "adit/io/atomic_write.hpp"
 #include "adit/io/tum.hpp"
 #include "adit/io/write.hpp"
 #include "adit/slam/frames.hpp"
@@ -180,9 +181,8 @@ void write_build(const fs::path& out_dir, const BuildResult& r, const BuildConfi
   io::write_cloud(out_dir / ("map." + config.cloud_format), r.map, *fmt);
   io::write_tum(out_dir / "trajectory.tum", r.mapping.trajectory);
   io::write_tum(out_dir / "odometry_trajectory.tum", r.mapping.odometry_trajectory);
-  std::ofstream out(out_dir / "report.json");
-  out << build_report_json(r) << '\n';
-  if (!out) throw std::runtime_error((out_dir / "report.json").string() + ": cannot write");
+  io::write_atomically(out_dir / "report.json",
+                       [&](std::ostream& out) { out << build_report_json(r) << '\n'; });
 }
 
 }  // namespace adit::slam

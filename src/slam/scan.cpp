@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "adit/io/atomic_write.hpp"
 #include "adit/io/tum.hpp"
 #include "adit/io/write.hpp"
 #include "adit/slam/frames.hpp"
@@ -119,9 +120,8 @@ void write_scan(const fs::path& out_dir, const ScanResult& result, const ScanCon
   fs::create_directories(out_dir);
   io::write_tum(out_dir / "trajectory.tum", result.trajectory);
   io::write_cloud(out_dir / ("cloud." + config.cloud_format), result.cloud, *fmt);
-  std::ofstream out(out_dir / "report.json");
-  out << scan_report_json(result) << '\n';
-  if (!out) throw std::runtime_error((out_dir / "report.json").string() + ": cannot write");
+  io::write_atomically(out_dir / "report.json",
+                       [&](std::ostream& out) { out << scan_report_json(result) << '\n'; });
 }
 
 }  // namespace adit::slam

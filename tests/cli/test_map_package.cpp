@@ -4,6 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <thread>
+
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -98,4 +106,64 @@ TEST_F(PackageCli, DamagedPackagesAreRefusedByNameByEveryTool) {
   // --verify names the damaged section and the whole-file checksum.
   const auto v = run_command({kAditMap, "inspect", (dir() / "flipped.adm").string(), "--verify"});
   EXPECT_NE(v.out.find("MISMATCH"), std::string::npos) << v.out;
+}
+
+namespace {
+
+// Runs adit-map pack to `out` and kills it with SIGKILL after `delay` (or lets it finish).
+void pack_and_kill(const fs::path& out, std::chrono::microseconds delay) {
+  const std::vector<std::string> args{kAditMap,     "pack", kCloud,      "--crs",
+                                      "EPSG:32652", "-o",   out.string()};
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  std::this_thread::sleep_for(delay);
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+}
+
+}  // namespace
+
+TEST_F(PackageCli, KilledAtAnyMomentPackLeavesThePreviousPackageOrTheNewOne) {
+  const fs::path out = dir() / "killed.adm";
+  fs::copy_file(map_, out, fs::copy_options::overwrite_existing);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto full = run_command(
+      {kAditMap, "pack", kCloud, "--crs", "EPSG:32652", "-o", (dir() / "timed.adm").string()}, 300);
+  ASSERT_EQ(full.exit_code, 0) << full.err;
+  const auto duration =
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0);
+  for (int k = 0; k < 10; ++k) {  // from just after the start to just before the end
+    SCOPED_TRACE("killed after " + std::to_string(k + 1) + "/11 of a pack");
+    pack_and_kill(out, duration * (k + 1) / 11);
+    const auto verify = run_command({kAditMap, "inspect", out.string(), "--verify"}, 120);
+    EXPECT_EQ(verify.exit_code, 0) << verify.err;
+    EXPECT_EQ(read_all(out), read_all(map_));  // packing is reproducible: old or new, same bytes
+  }
+}
+
+TEST_F(PackageCli, AFileSizeLimitFailsPackWithAReasonAndKeepsThePreviousPackage) {
+  const fs::path out = dir() / "limited.adm";
+  fs::copy_file(map_, out, fs::copy_options::overwrite_existing);
+  const auto r = run_command({"/usr/bin/prlimit", "--fsize=100000", kAditMap, "pack", kCloud,
+                              "--crs", "EPSG:32652", "-o", out.string()},
+                             300);
+  EXPECT_GT(r.exit_code, 0) << "killed by a signal, or succeeded: " << r.exit_code;
+  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(out.string()), std::string::npos) << r.err;
+  EXPECT_EQ(read_all(out), read_all(map_));
+  std::size_t strays = 0;
+  for (const auto& e : fs::directory_iterator(dir()))
+    strays += e.path().filename().string().rfind(".limited.adm.tmp-", 0) == 0;
+  EXPECT_EQ(strays, 0u);
 }
