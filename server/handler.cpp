@@ -185,6 +185,17 @@ std::pair<std::string, std::string> map_path(const std::string& p) {
 }  // namespace
 
 Routed Handler::route(Request&& req) const {
+  // HEAD is GET without the body (RFC 9110 §9.3.2): the same status and headers.
+  if (req.method() == http::verb::head) {
+    req.method(http::verb::get);
+    Routed out = route(std::move(req));
+    if (out.response) {
+      const auto length = out.response->body().size();
+      out.response->body().clear();
+      out.response->content_length(length);
+    }
+    return out;
+  }
   Routed out;
   out.version = req.version();
   out.keep_alive = req.keep_alive();

@@ -97,19 +97,19 @@ Response ViewerAssets::vendor(const std::string& relative, unsigned version,
   const auto size = std::filesystem::file_size(file, ec);
   if (ec || !std::filesystem::is_regular_file(file, ec)) {
     throw HttpError(http::status::not_found,
-                    "three.js file " + file.string() +
-                        " not found: install Debian's libjs-three or start adit-server with "
-                        "--three-root DIR");
+                    "three.js file '" + relative +
+                        "' is not under this server's three.js root (the operator installs "
+                        "Debian's libjs-three or starts adit-server with --three-root DIR)");
   }
   if (size > config_.max_file_bytes) {
-    throw HttpError(http::status::not_found, file.string() + " is larger than " +
+    throw HttpError(http::status::not_found, "'" + relative + "' is larger than " +
                                                  std::to_string(config_.max_file_bytes) +
                                                  " bytes; not served");
   }
   std::ifstream in(file, std::ios::binary);
   std::ostringstream s;
   s << in.rdbuf();
-  if (!in) throw HttpError(http::status::not_found, file.string() + ": cannot be read");
+  if (!in) throw HttpError(http::status::not_found, "'" + relative + "' cannot be read");
   return file_response(std::move(s).str(), relative, "public, max-age=86400", version, keep_alive);
 }
 

@@ -3,11 +3,13 @@
 #include <cmath>
 #include <cstdio>
 #include <istream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <streambuf>
 
+#include "adit/io/coordinate_limits.hpp"
 #include "adit/io/mapped_file.hpp"
 #include "package_format.hpp"
 #include "zones_json.hpp"
@@ -47,6 +49,24 @@ struct MapPackage::Impl {
   std::vector<std::uint8_t> feature_valid;
 
   explicit Impl(const std::filesystem::path& p) : path(p), file(p) {}
+
+  // Checksums catch damage, not a writer that stored garbage: every point must lie within a
+  // reader's reach of the origin, every normal be finite, every FPFH bin finite and >= 0.
+  void check_values() const {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (!(points[i].cwiseAbs().maxCoeff() <= static_cast<float>(io::kMaxReach)))
+        fail("point " + std::to_string(i) + " is not finite or lies beyond " +
+             std::to_string(static_cast<int>(io::kMaxReach)) +
+             " m of the origin: the package was written wrong");
+      if (!normals[i].allFinite())
+        fail("normal " + std::to_string(i) + " is not finite: the package was written wrong");
+    }
+    const std::size_t bins = points.size() * registration::kFpfhBins;
+    for (std::size_t k = 0; k < bins; ++k)
+      if (!(fpfh[k] >= 0.f && fpfh[k] <= std::numeric_limits<float>::max()))
+        fail("FPFH of point " + std::to_string(k / registration::kFpfhBins) +
+             " is negative or not finite: the package was written wrong");
+  }
 
   [[noreturn]] void fail(const std::string& what) const {
     throw PackageError(path.string() + ": " + what);
@@ -186,6 +206,7 @@ MapPackage::MapPackage(const std::filesystem::path& path, const LoadOptions& opt
     m.viewpoints = m.view<Eigen::Vector3f>(*v);
   }
   if (const auto* o = m.find("occupancy")) m.occupancy = m.file.bytes().subspan(o->offset, o->size);
+  m.check_values();
   for (const auto& s : m.layout.sections)
     m.sections.push_back({detail::section_name(s), std::string(detail::dtype_name(s.dtype)),
                           s.components, s.count, s.offset, s.size, s.crc});

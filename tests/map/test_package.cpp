@@ -210,7 +210,29 @@ TEST(MapPackage, RefusesInconsistentContents) {
   c = make_contents(10, 3);
   c.build_json = "[1,";
   EXPECT_THROW(write_package(temp_path("bad.adm"), c), PackageError);
-  EXPECT_FALSE(fs::exists(temp_path("bad.adm.part")));
+  EXPECT_FALSE(fs::exists(temp_path("bad.adm")));
+}
+
+TEST(MapPackage, RefusesStoredValuesTheEngineCannotUse) {
+  // Checksums match (the writer stored them); the loader still refuses, naming the point.
+  const auto refused = [](MapContents c, const std::string& name) -> std::string {
+    write_package(temp_path(name), c);
+    try {
+      MapPackage m(temp_path(name), raw());
+    } catch (const PackageError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  MapContents far = make_contents(10, 3);
+  far.points[3] = Eigen::Vector3f(1e38f, 0.f, 0.f);
+  EXPECT_NE(refused(far, "far.adm").find("point 3 "), std::string::npos);
+  MapContents nan = make_contents(10, 3);  // its FPFH index refuses it already
+  nan.features(4, 5) = NAN;
+  EXPECT_THROW(write_package(temp_path("nan_fpfh.adm"), nan), PackageError);
+  MapContents negative = make_contents(10, 3);
+  negative.features(0, 7) = -1.f;
+  EXPECT_NE(refused(negative, "negative_fpfh.adm").find("FPFH of point 7 "), std::string::npos);
 }
 
 TEST(MapPackage, RefusesTruncatedFiles) {

@@ -178,6 +178,26 @@ TEST_F(TransportTest, UploadsThatCanOnlyFailAreRefusedFromTheirHeader) {
   EXPECT_EQ(get_status("/healthz"), 200);
 }
 
+TEST_F(TransportTest, HeadIsGetWithoutTheBody) {
+  start();
+  const auto get = test::http_request(port_, "GET", "/v1/maps");
+  ASSERT_EQ(get.status, 200);
+  test::RawConnection c(port_);
+  c.send(
+      "HEAD /v1/maps HTTP/1.1\r\nHost: t\r\n\r\n"
+      "GET /healthz HTTP/1.1\r\nHost: t\r\nConnection: close\r\n\r\n");
+  const std::string raw = c.read_all(3000ms);
+  EXPECT_EQ(test::status_of(raw), 200) << raw;
+  EXPECT_NE(raw.find("Content-Length: " + std::to_string(get.body.size()) + "\r\n"),
+            std::string::npos)
+      << raw;
+  // No body after the HEAD answer: the next bytes are the next answer's status line.
+  const auto end = raw.find("\r\n\r\n");
+  ASSERT_NE(end, std::string::npos);
+  EXPECT_EQ(raw.compare(end + 4, 9, "HTTP/1.1 "), 0) << raw;
+  EXPECT_EQ(test::status_of(raw.substr(end + 4)), 200) << raw;
+}
+
 TEST_F(TransportTest, Http11WithoutHostGets400) {
   start();
   test::RawConnection c(port_);

@@ -261,6 +261,8 @@ TEST_F(ViewerRoutes, ThreeJsComesFromTheRootOnlyAsJsFiles) {
   const auto gone = send(verb::get, "/vendor/three/build/three.module.js");
   EXPECT_EQ(gone.result_int(), 404u);
   EXPECT_NE(gone.body().find("libjs-three"), std::string::npos);
+  // The server's own folders are not revealed to a client.
+  EXPECT_EQ(gone.body().find(three_root_.string()), std::string::npos) << gone.body();
 }
 
 TEST_F(ViewerRoutes, StaticFilesArePublicButMapDataNeedsTheToken) {
