@@ -29,8 +29,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "tests", "common"))
 from adit_server import start_server  # noqa: E402
 
-# Kind -> share of requests. 'valid' and 'long_trajectory' must be answered 200; every other
-# kind that gets an answer must get a 4xx.
+# Kind -> share of requests. 'valid', 'long_trajectory' and 'slow_sender' (a valid scan sent
+# in pieces) must be answered 200; every other kind that gets an answer must get a 4xx.
+VALID_KINDS = ("valid", "long_trajectory", "slow_sender")
 MIX = [("valid", 40), ("long_trajectory", 5), ("random_bytes", 10), ("truncated_pcd", 8),
        ("wrong_type", 7), ("oversized", 7), ("bad_options", 8), ("slow_sender", 7),
        ("hang_up", 8)]
@@ -53,10 +54,11 @@ def raw_request(host, port, head, body, pieces=1, pause=0.0, hang_up=False, time
     s = socket.create_connection((host, port), timeout=timeout)
     try:
         s.sendall(head)
+        if hang_up:  # half the body, then gone
+            s.sendall(body[:len(body) // 2])
+            return None
         step = max(1, len(body) // pieces)
         for i in range(0, len(body), step):
-            if hang_up and i >= len(body) // 2:
-                return None
             s.sendall(body[i:i + step])
             if pause:
                 time.sleep(pause)
@@ -175,7 +177,7 @@ def summarize(load, samples, minutes, alive):
     first, last = sum(head) / len(head), sum(tail) / len(tail)
     server_errors = sum(c for per in load.counts.values() for s, c in per.items()
                         if s.isdigit() and int(s) >= 500 and s != "503")
-    malformed_not_4xx = sum(c for k, per in load.counts.items() if k not in ("valid", "long_trajectory")
+    malformed_not_4xx = sum(c for k, per in load.counts.items() if k not in VALID_KINDS
                             for s, c in per.items() if s.isdigit() and not 400 <= int(s) < 500)
     return {"minutes": minutes, "requests": load.counts,
             "valid": {"sent": len(load.valid), "failed": sum(1 for *_, ok in load.valid if not ok),
@@ -197,6 +199,9 @@ def main():
     ap.add_argument("--minutes", type=float, default=20.0)
     ap.add_argument("--clients", type=int, default=8)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--smoke", action="store_true",
+                    help="a short run in the test suite: RSS growth, which needs a long run to "
+                         "mean anything, is reported but not checked")
     a = ap.parse_args()
     log = os.path.join(tempfile.gettempdir(), "adit_soak_server.log")
     proc, url = start_server(a.server, [("demo", a.map)], log)
@@ -224,17 +229,21 @@ def main():
                   map=os.path.basename(a.map), exit_code=proc.returncode)
     with open(a.out, "w") as f:
         json.dump(result, f, indent=1)
-    checks = [("server survived and exited 0", alive and proc.returncode == 0),
-              ("no valid request failed", result["valid"]["failed"] == 0),
-              ("every answered malformed request a 4xx", result["malformed_answered_not_4xx"] == 0),
-              ("peak RSS <= 1 GB", result["rss_mb"]["peak"] <= 1024),
-              ("RSS growth < 5%", result["rss_mb"]["growth_pct"] < 5),
-              ("descriptors back to the start", result["fds"]["end"] <= result["fds"]["start"])]
-    for what, ok in checks:
-        print(f"{'ok  ' if ok else 'FAIL'} {what}")
+    slow = load.counts.get("slow_sender", {})
+    checks = [("server survived and exited 0", alive and proc.returncode == 0, True),
+              ("no valid request failed", result["valid"]["failed"] == 0, True),
+              ("every slow sender answered 200", set(slow) <= {"200"}, True),
+              ("every answered malformed request a 4xx", result["malformed_answered_not_4xx"] == 0,
+               True),
+              ("no 5xx but 503", result["server_5xx_not_503"] == 0, True),
+              ("peak RSS <= 1 GB", result["rss_mb"]["peak"] <= 1024, True),
+              ("RSS growth < 5%", result["rss_mb"]["growth_pct"] < 5, not a.smoke),
+              ("descriptors back to the start", result["fds"]["end"] <= result["fds"]["start"],
+               True)]
+    for what, ok, checked in checks:
+        print(f"{'ok  ' if ok else 'FAIL' if checked else 'n/a '} {what}")
     print(json.dumps({k: result[k] for k in ("requests", "rss_mb", "fds")}, indent=1))
-    return 0 if proc.returncode == 0 and alive else 1
-
+    return 0 if all(ok for _, ok, checked in checks if checked) else 1
 
 if __name__ == "__main__":
     sys.exit(main())
