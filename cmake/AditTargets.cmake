@@ -13,7 +13,9 @@ function(adit_target_defaults target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(ADIT_SANITIZE AND target IN_LIST ADIT_SANITIZED_TARGETS)
-    target_compile_options(${target} PRIVATE -g -fsanitize=address,undefined
+    # Not vptr: it probes memory through a pipe, which fails once descriptors run out (the
+    # server's EMFILE test), and flags Boost.System's error categories falsely then.
+    target_compile_options(${target} PRIVATE -g -fsanitize=address,undefined -fno-sanitize=vptr
                                              -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
     # g++ 12 with -fsanitize=address warns falsely inside libstdc++'s <regex> (std::function
     # "may be used uninitialized"); the release build keeps the warning.

@@ -63,39 +63,40 @@ void parse_listen(const std::string& text, std::string& host, unsigned short& po
   port = static_cast<unsigned short>(value);
 }
 
-ParsedOptions parse_options(int argc, const char* const* argv) {
-  CLI::App app{
-      "adit-server: localizes LiDAR scans against georeferenced mine map packages over "
-      "HTTP/JSON.\nEndpoints: POST /v1/maps/{map}/localize, GET /v1/maps, GET /v1/maps/{map}, "
-      "GET /healthz, GET /readyz, GET /metrics, GET /openapi.json; the web viewer at /.",
-      "adit-server"};
-  ServerOptions o;
+namespace {
+
+// What the command line and the config file give as text or other units, before checks.
+struct RawOptions {
   std::vector<std::string> maps;
   std::string listen = "127.0.0.1:8080";
-  double body_limit_mib = static_cast<double>(o.body_limit) / (1024.0 * 1024.0);
+  double body_limit_mib = 0;  // ServerOptions::body_limit's, in MiB
   double request_timeout_s = 120, idle_timeout_s = 30, drain_timeout_s = 10;
   std::string localizer_config;
-  auto reader = std::make_shared<LocalizerSectionReader>();
-  app.config_formatter(reader);
+  bool help_localizer = false;
+};
+
+void add_config_options(CLI::App& app, RawOptions& r) {
   app.allow_config_extras(CLI::config_extras_mode::error);
   app.set_config(
       "--config", "",
       "Read any of these options from a TOML/INI file (key = value, the long option name "
       "without dashes; repeat 'map' as an array: map = [\"a=a.adm\", \"b=b.adm\"]) and the "
       "Localizer's settings from its [localizer] section; an unknown key is an error");
-  app.add_option("--localizer-config", localizer_config,
+  app.add_option("--localizer-config", r.localizer_config,
                  "A TOML/INI file of Localizer settings (at its top or under [localizer]), "
                  "applied after --config's; docs/configuration.md and --help-localizer list them");
-  bool help_localizer = false;
-  app.add_flag("--help-localizer", help_localizer,
+  app.add_flag("--help-localizer", r.help_localizer,
                "Print every Localizer setting with its default, unit and meaning, and exit");
-  app.add_option("--map", maps,
+}
+
+void add_transport_options(CLI::App& app, ServerOptions& o, RawOptions& r) {
+  app.add_option("--map", r.maps,
                  "A map package to serve, NAME=FILE (repeatable); NAME is the {map} in URLs");
-  app.add_option("--listen", listen,
+  app.add_option("--listen", r.listen,
                  "Address to listen on, HOST:PORT; loopback by default; port 0 picks a free port "
                  "and prints 'listening on http://HOST:PORT' on stdout")
       ->capture_default_str();
-  app.add_option("--body-limit-mib", body_limit_mib,
+  app.add_option("--body-limit-mib", r.body_limit_mib,
                  "Largest request body accepted, MiB (larger uploads get 413)")
       ->capture_default_str()
       ->check(CLI::Range(1e-6, 1e7));
@@ -109,14 +110,14 @@ ParsedOptions parse_options(int argc, const char* const* argv) {
                  "Localize jobs that may wait for a worker; beyond it, 503 with Retry-After")
       ->capture_default_str()
       ->check(CLI::Range(0, 100000));
-  app.add_option("--request-timeout", request_timeout_s,
+  app.add_option("--request-timeout", r.request_timeout_s,
                  "Seconds a client has to send a whole request (header and body) and read the "
-                 "response; a stalled upload is dropped after it")
+                 "response; a stalled upload is answered 408 after it")
       ->capture_default_str();
-  app.add_option("--idle-timeout", idle_timeout_s,
+  app.add_option("--idle-timeout", r.idle_timeout_s,
                  "Seconds a keep-alive connection may wait for its next request")
       ->capture_default_str();
-  app.add_option("--drain-timeout", drain_timeout_s,
+  app.add_option("--drain-timeout", r.drain_timeout_s,
                  "Seconds after SIGTERM that uploads and answers in transfer may take; a body "
                  "not received by then is answered 503 (computing jobs finish within their "
                  "timeout_ms)")
@@ -126,6 +127,9 @@ ParsedOptions parse_options(int argc, const char* const* argv) {
                  "descriptor limit, ulimit -n, less an eighth of it kept for the rest)")
       ->capture_default_str()
       ->check(CLI::Range(0, 1000000));
+}
+
+void add_service_options(CLI::App& app, ServerOptions& o) {
   app.add_option("--retry-after", o.retry_after_s, "Retry-After seconds sent with a 503")
       ->capture_default_str()
       ->check(CLI::Range(1, 3600));
@@ -136,52 +140,74 @@ ParsedOptions parse_options(int argc, const char* const* argv) {
                  "Directory of three.js (build/three.module.js, examples/jsm/) that the web "
                  "viewer at / loads; Debian's libjs-three installs it at the default")
       ->capture_default_str();
+}
+
+// The checks and conversions after parsing; throws std::invalid_argument naming the option.
+void finish(ServerOptions& o, const RawOptions& r, const LocalizerSectionReader& reader) {
+  for (const auto& m : r.maps) o.maps.push_back(parse_map_spec(m));
+  std::set<std::string> names;
+  for (const auto& m : o.maps) {
+    if (!names.insert(m.name).second) {
+      throw std::invalid_argument("--map: the name '" + m.name + "' is given twice");
+    }
+  }
+  parse_listen(r.listen, o.host, o.port);
+  o.body_limit = static_cast<std::size_t>(r.body_limit_mib * 1024.0 * 1024.0);
+  if (o.body_limit == 0) throw std::invalid_argument("--body-limit-mib is below one byte");
+  o.request_timeout = seconds_to_ms(r.request_timeout_s, "--request-timeout");
+  o.idle_timeout = seconds_to_ms(r.idle_timeout_s, "--idle-timeout");
+  o.drain_timeout = seconds_to_ms(r.drain_timeout_s, "--drain-timeout");
+  if (o.token.empty()) {
+    if (const char* env = std::getenv("ADIT_TOKEN")) o.token = env;
+  }
+  apply_localizer_items(reader.localizer_items(), "--config [localizer]", o.localizer);
+  if (!r.localizer_config.empty()) read_localizer_file(r.localizer_config, o.localizer);
+}
+
+ParsedOptions usage_error(const std::string& message) {
+  ParsedOptions out;
+  out.exit_code = 2;
+  out.message = "adit-server: " + message;
+  return out;
+}
+
+}  // namespace
+
+ParsedOptions parse_options(int argc, const char* const* argv) {
+  CLI::App app{
+      "adit-server: localizes LiDAR scans against georeferenced mine map packages over "
+      "HTTP/JSON.\nEndpoints: POST /v1/maps/{map}/localize, GET /v1/maps, GET /v1/maps/{map}, "
+      "GET /healthz, GET /readyz, GET /metrics, GET /openapi.json; the web viewer at /.",
+      "adit-server"};
+  ServerOptions o;
+  RawOptions r;
+  r.body_limit_mib = static_cast<double>(o.body_limit) / (1024.0 * 1024.0);
+  auto reader = std::make_shared<LocalizerSectionReader>();
+  app.config_formatter(reader);
+  add_config_options(app, r);
+  add_transport_options(app, o, r);
+  add_service_options(app, o);
   ParsedOptions out;
   try {
     app.parse(argc, argv);
-    if (help_localizer) {
+    if (r.help_localizer) {
       out.message = localize::settings_markdown();
       return out;
     }
-    for (const auto& m : maps) o.maps.push_back(parse_map_spec(m));
-    std::set<std::string> names;
-    for (const auto& m : o.maps) {
-      if (!names.insert(m.name).second) {
-        throw std::invalid_argument("--map: the name '" + m.name + "' is given twice");
-      }
-    }
-    parse_listen(listen, o.host, o.port);
-    o.body_limit = static_cast<std::size_t>(body_limit_mib * 1024.0 * 1024.0);
-    if (o.body_limit == 0) throw std::invalid_argument("--body-limit-mib is below one byte");
-    o.request_timeout = seconds_to_ms(request_timeout_s, "--request-timeout");
-    o.idle_timeout = seconds_to_ms(idle_timeout_s, "--idle-timeout");
-    o.drain_timeout = seconds_to_ms(drain_timeout_s, "--drain-timeout");
-    if (o.token.empty()) {
-      if (const char* env = std::getenv("ADIT_TOKEN")) o.token = env;
-    }
-    apply_localizer_items(reader->localizer_items(), "--config [localizer]", o.localizer);
-    if (!localizer_config.empty()) read_localizer_file(localizer_config, o.localizer);
+    finish(o, r, *reader);
   } catch (const CLI::CallForHelp&) {
     out.message = app.help();
     return out;
   } catch (const CLI::ConfigError& e) {
     const std::string what = e.what(), prefix = "INI was not able to parse ";
-    out.exit_code = 2;
-    out.message = "adit-server: --config: " +
-                  (what.rfind(prefix, 0) == 0
-                       ? "unknown key '" + what.substr(prefix.size()) +
-                             "' (keys are the long options without dashes; Localizer settings go "
-                             "under [localizer])"
-                       : what);
-    return out;
+    if (what.rfind(prefix, 0) != 0) return usage_error("--config: " + what);
+    return usage_error("--config: unknown key '" + what.substr(prefix.size()) +
+                       "' (keys are the long options without dashes; Localizer settings go "
+                       "under [localizer])");
   } catch (const CLI::ParseError& e) {
-    out.exit_code = 2;
-    out.message = "adit-server: " + std::string(e.what()) + "\nRun with --help for usage.";
-    return out;
+    return usage_error(std::string(e.what()) + "\nRun with --help for usage.");
   } catch (const std::invalid_argument& e) {  // SettingError too
-    out.exit_code = 2;
-    out.message = "adit-server: " + std::string(e.what());
-    return out;
+    return usage_error(e.what());
   }
   out.options = std::move(o);
   return out;
