@@ -3,6 +3,7 @@ project(adit VERSION 0.1.0 LANGUAGES CXX)
 
 option(ADIT_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(ADIT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(ADIT_FUZZ "Also build the libFuzzer binaries of tests/fuzz (clang; bench/fuzz/run)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -12,7 +12,7 @@ function(adit_target_defaults target)
   if(ADIT_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
-  if(ADIT_SANITIZE AND target IN_LIST ADIT_SANITIZED_TARGETS)
+  if(ADIT_SANITIZE AND (target IN_LIST ADIT_SANITIZED_TARGETS OR target MATCHES "^replay_"))
     # Not vptr: it probes memory through a pipe, which fails once descriptors run out (the
     # server's EMFILE test), and flags Boost.System's error categories falsely then.
     target_compile_options(${target} PRIVATE -g -fsanitize=address,undefined -fno-sanitize=vptr

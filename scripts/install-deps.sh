@@ -16,6 +16,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev curl
   # independent readers and the benchmark peer
   python3 python3-open3d python3-numpy python3-matplotlib
+  # fuzzing (bench/fuzz/run): clang with libFuzzer and the sanitizer runtimes
+  clang libclang-rt-14-dev
   # web viewer: three.js served by adit-server; its browser test (headless chromium
   # driven through chromedriver by selenium)
   libjs-three chromium chromium-driver python3-selenium

@@ -39,7 +39,7 @@ run_ctest build "main build" || status=1
 echo "== build (ASan + UBSan: the I/O layer, the server and their tests) =="
 # Only the instrumented targets and what they link are built here; test_server drives the
 # instrumented adit-server binary through real sockets.
-ADIT_TARGETS="test_io test_server" \
+ADIT_TARGETS="test_io test_server fuzz_replays" \
   scripts/build.sh build-asan -DADIT_SANITIZE=ON
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   run_ctest build-asan "sanitizer build" || status=1

@@ -6,8 +6,9 @@ file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOU
 foreach(dir IN LISTS test_dirs)
   if(IS_DIRECTORY "${dir}" AND EXISTS "${dir}/CMakeLists.txt")
     get_filename_component(name "${dir}" NAME)
-    # The sanitizer build runs only the tests of the code it instruments (I/O, server).
-    if(NOT ADIT_SANITIZE OR name STREQUAL "io" OR name STREQUAL "server")
+    # The sanitizer build runs only the tests of the code it instruments (I/O, server, and
+    # the fuzz targets' replays).
+    if(NOT ADIT_SANITIZE OR name STREQUAL "io" OR name STREQUAL "server" OR name STREQUAL "fuzz")
       add_subdirectory("${dir}")
     endif()
   endif()
