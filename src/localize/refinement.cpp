@@ -1,7 +1,6 @@
 #include "refinement.hpp"
 
 #include <algorithm>
-#include <optional>
 
 #include "adit/localize/verification.hpp"
 #include "adit/registration/parallel.hpp"
@@ -137,50 +136,6 @@ std::vector<Refined> coarse_candidates(const PreparedScan& q,
   return candidates;
 }
 
-// Fine ICP and verification of candidates, computed on demand in batches: the one asked for
-// and, after the first candidate, the next ones the loop may reach, one per thread (each ICP
-// single-threaded). Results depend on neither threads nor order, so refine() decides exactly
-// as one at a time would; a batch member it never reaches is wasted work on an idle core.
-class FineBatches {
- public:
-  FineBatches(const PreparedScan& q, const MapSurface& map, const LocalizerConfig& cfg)
-      : q_(q), map_(map), cfg_(cfg), single_(cfg) {
-    single_.icp.num_threads = 1;
-    single_.verification.num_threads = 1;
-  }
-
-  template <class Reachable, class Known>
-  Refined get(const std::vector<Refined>& candidates, std::size_t i, bool batch,
-              const Reachable& reachable, const Known& known) {
-    if (done_.size() < candidates.size()) done_.resize(candidates.size());
-    if (!done_[i]) {
-      const int threads = std::max(1, cfg_.icp.num_threads);
-      std::vector<std::size_t> todo{i};
-      for (std::size_t k = i + 1;
-           batch && k < candidates.size() && todo.size() < static_cast<std::size_t>(threads); ++k) {
-        if (!reachable(candidates[k])) break;
-        if (!known(candidates[k]) && !done_[k]) todo.push_back(k);
-      }
-      const LocalizerConfig& c = todo.size() > 1 ? single_ : cfg_;
-      registration::detail::parallel_chunks(static_cast<int>(todo.size()), threads, [&](int j) {
-        const std::size_t k = todo[static_cast<std::size_t>(j)];
-        Refined x;
-        x.icp = fine_icp(q_, map_, candidates[k].icp.T_target_source, c);
-        verify_fine(x, q_, map_, c);
-        done_[k] = std::move(x);
-      });
-    }
-    return std::move(*done_[i]);
-  }
-
- private:
-  const PreparedScan& q_;
-  const MapSurface& map_;
-  const LocalizerConfig& cfg_;
-  LocalizerConfig single_;
-  std::vector<std::optional<Refined>> done_;
-};
-
 }  // namespace
 
 // A few fine ICP iterations tell whether a start returns to a candidate's pose (held there);
@@ -225,23 +180,18 @@ Refinement refine(const PreparedScan& q,
   std::vector<Refined>& refined = out.candidates;
   const double coarse_best = candidates.empty() ? 0.0 : candidates.front().h.score;
   double passing = found.passing_best;
-  const auto reachable = [&](const Refined& c) {  // the loop's tests before a fine ICP
-    return c.h.score >= cfg.fine_score_ratio * coarse_best &&
-           (refined.empty() || may_decide(c.h.score, passing, cfg));
-  };
-  const auto known = [&](const Refined& c) {
-    return std::any_of(found.poses.begin(), found.poses.end(), [&](const Eigen::Isometry3d& T) {
-      return same_pose(T, c.icp.T_target_source, cfg);
-    });
-  };
-  FineBatches fine(q, map, cfg);
-  for (std::size_t i = 0; i < candidates.size(); ++i) {
-    const Refined& c = candidates[i];
+  for (const auto& c : candidates) {
     if (static_cast<int>(refined.size()) >= cfg.max_fine_hypotheses) break;
-    if (!reachable(c)) break;  // nor will the rest
-    if (known(c)) continue;
-    Refined x = fine.get(candidates, i, !refined.empty(), reachable, known);
+    if (c.h.score < cfg.fine_score_ratio * coarse_best) break;
+    if (!refined.empty() && !may_decide(c.h.score, passing, cfg)) break;  // nor will the rest
+    if (std::any_of(found.poses.begin(), found.poses.end(), [&](const Eigen::Isometry3d& T) {
+          return same_pose(T, c.icp.T_target_source, cfg);
+        }))
+      continue;
+    Refined x;
+    x.icp = fine_icp(q, map, c.icp.T_target_source, cfg);
     if (is_duplicate(refined, x.icp.T_target_source, cfg)) continue;
+    verify_fine(x, q, map, cfg);
     if (x.h.score >= cfg.verdict.min_score) passing = std::max(passing, x.h.score);
     refined.push_back(std::move(x));
     if (hooks.out_of_time()) break;
@@ -263,11 +213,7 @@ Refinement refine(const PreparedScan& q,
 
 void rescore(std::vector<Refined>& candidates, const PreparedScan& q, const MapSurface& map,
              const LocalizerConfig& cfg) {
-  LocalizerConfig single = cfg;  // candidates are the parallel part
-  single.verification.num_threads = 1;
-  registration::detail::parallel_chunks(
-      static_cast<int>(candidates.size()), std::max(1, cfg.verification.num_threads),
-      [&](int i) { verify_fine(candidates[static_cast<std::size_t>(i)], q, map, single); });
+  for (auto& x : candidates) verify_fine(x, q, map, cfg);
   std::stable_sort(candidates.begin(), candidates.end(), by_score);
 }
 
