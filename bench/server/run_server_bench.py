@@ -23,31 +23,13 @@ import sys
 import tempfile
 import time
 import urllib.parse
-import uuid
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "tests", "common"))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "scripts"))
 from adit_server import start_server  # noqa: E402
 from demo_error import pose_error  # noqa: E402
-
-
-def multipart(parts):
-    """parts: (name, filename, bytes) -> (content type, body)."""
-    boundary = uuid.uuid4().hex
-    body = bytearray()
-    for name, filename, data in parts:
-        body += (f"--{boundary}\r\nContent-Disposition: form-data; name=\"{name}\"; "
-                 f"filename=\"{filename}\"\r\nContent-Type: application/octet-stream\r\n\r\n"
-                 ).encode()
-        body += data + b"\r\n"
-    body += f"--{boundary}--\r\n".encode()
-    return f"multipart/form-data; boundary={boundary}", bytes(body)
-
-
-def percentile(values, q):
-    v = sorted(values)
-    return v[min(len(v) - 1, int(round(q / 100.0 * (len(v) - 1))))]
+from uploads import multipart, percentile  # noqa: E402
 
 
 def main():

@@ -28,6 +28,7 @@ import urllib.parse
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "tests", "common"))
 from adit_server import start_server  # noqa: E402
+from uploads import multipart, percentile  # noqa: E402
 
 # Kind -> share of requests. 'valid', 'long_trajectory' and 'slow_sender' (a valid scan sent
 # in pieces) must be answered 200; every other kind that gets an answer must get a 4xx.
@@ -35,17 +36,6 @@ VALID_KINDS = ("valid", "long_trajectory", "slow_sender")
 MIX = [("valid", 40), ("long_trajectory", 5), ("random_bytes", 10), ("truncated_pcd", 8),
        ("wrong_type", 7), ("oversized", 7), ("bad_options", 8), ("slow_sender", 7),
        ("hang_up", 8)]
-
-
-def multipart(parts):
-    boundary = "soakboundary%08x" % random.getrandbits(32)
-    body = bytearray()
-    for name, filename, data in parts:
-        body += (f"--{boundary}\r\nContent-Disposition: form-data; name=\"{name}\"; "
-                 f"filename=\"{filename}\"\r\n\r\n").encode()
-        body += data + b"\r\n"
-    body += f"--{boundary}--\r\n".encode()
-    return f"multipart/form-data; boundary={boundary}", bytes(body)
 
 
 def raw_request(host, port, head, body, pieces=1, pause=0.0, hang_up=False, timeout=300):
@@ -156,11 +146,6 @@ def sample(pid):
     with open(f"/proc/{pid}/status") as f:
         rss = next(int(line.split()[1]) for line in f if line.startswith("VmRSS")) / 1024.0
     return rss, len(os.listdir(f"/proc/{pid}/fd"))
-
-
-def percentile(values, q):
-    v = sorted(values)
-    return v[min(len(v) - 1, int(round(q / 100.0 * (len(v) - 1))))] if v else None
 
 
 def summarize(load, samples, minutes, alive):
