@@ -1,13 +1,16 @@
 # Warning, sanitizer and include conventions shared by every Adit target.
 
 # The sanitizer build (ADIT_SANITIZE=ON) instruments only the targets that parse
-# untrusted input: the I/O layer, the server and their tests (ADIT_SANITIZED_TARGETS).
+# untrusted input: the I/O layer, the control-point CSV (geo), the server and their tests
+# (ADIT_SANITIZED_TARGETS).
 # Everything else is built as usual and links the sanitizer runtime through adit_io.
-set(ADIT_SANITIZED_TARGETS adit_io adit_server adit-server test_io test_server adit-map
+set(ADIT_SANITIZED_TARGETS adit_io adit_geo adit_server adit-server test_io test_server adit-map
     CACHE STRING "Targets instrumented by the sanitizer build")
 
 function(adit_target_defaults target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow=local
+  # -Wshadow=local is gcc's (the fuzz build uses clang).
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic
+                                           $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>
                                            -Wnon-virtual-dtor)
   if(ADIT_WERROR)
     target_compile_options(${target} PRIVATE -Werror)

@@ -32,22 +32,24 @@ void Listener::stop() {
 void Listener::do_accept() {
   acceptor_.async_accept(net::make_strand(ctx_.ioc),
                          [self = shared_from_this()](beast::error_code ec, tcp::socket socket) {
-                           if (ec == net::error::operation_aborted || !self->acceptor_.is_open())
-                             return;
-                           if (ec) {
-                             // Out of descriptors or memory (EMFILE, ENFILE, ENOBUFS, ENOMEM): the
-                             // pending connection stays queued and accept fails again at once; wait
-                             // for sessions to close.
-                             return self->pause_then_accept();
-                           }
-                           auto session = std::make_shared<Session>(std::move(socket), self->ctx_);
-                           if (self->on_session_(session)) {
-                             session->start();
-                           } else {
-                             session->refuse("too many connections are open; retry shortly");
-                           }
-                           self->do_accept();
+                           self->on_accept(ec, std::move(socket));
                          });
+}
+
+void Listener::on_accept(beast::error_code ec, tcp::socket socket) {
+  if (ec == net::error::operation_aborted || !acceptor_.is_open()) return;
+  if (ec) {
+    // Out of descriptors or memory (EMFILE, ENFILE, ENOBUFS), the pending connection stays
+    // queued and accept fails again at once: wait for sessions to close instead of spinning.
+    return pause_then_accept();
+  }
+  auto session = std::make_shared<Session>(std::move(socket), ctx_);
+  if (on_session_(session)) {
+    session->start();
+  } else {
+    session->refuse("too many connections are open; retry shortly");
+  }
+  do_accept();
 }
 
 void Listener::pause_then_accept() {

@@ -24,6 +24,7 @@ class Listener : public std::enable_shared_from_this<Listener> {
 
  private:
   void do_accept();
+  void on_accept(beast::error_code ec, tcp::socket socket);
   void pause_then_accept();
 
   const SessionContext& ctx_;

@@ -62,6 +62,7 @@ std::vector<ControlPoint> parse_control_points(std::string_view text, const std:
   std::array<int, 8> col{0, 1, 2, 3, 4, 5, 6, 7};
   bool have_check = false;
   bool first = true;
+  std::size_t need = 7;  // cells a row must have: up to the last column read
   std::vector<ControlPoint> points;
   std::set<std::string> ids;
   std::size_t line_no = 0, pos = 0;
@@ -97,14 +98,16 @@ std::vector<ControlPoint> parse_control_points(std::string_view text, const std:
                               "' (expected id,x,y,z,E,N,H[,check])");
         }
         have_check = col[7] != -1;
+        need = static_cast<std::size_t>(*std::max_element(col.begin(), col.end())) + 1;
         continue;
       }
       have_check = cells.size() >= 8;
+      need = have_check ? 8u : 7u;
     }
-    const std::size_t need = have_check ? 8u : 7u;
     if (cells.size() < need)
       throw GeorefError(where + ": expected " + std::to_string(need) + " columns (id,x,y,z,E,N,H" +
-                        (have_check ? ",check" : "") + "), got " + std::to_string(cells.size()));
+                        (have_check ? ",check" : "") + " as the header orders them), got " +
+                        std::to_string(cells.size()));
     ControlPoint p;
     p.id = std::string(cells[col[0]]);
     if (p.id.empty()) throw GeorefError(where + ": empty id");

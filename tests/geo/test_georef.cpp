@@ -228,6 +228,15 @@ TEST(ControlPointCsv, RefusesMalformedText) {
   EXPECT_THROW(parse_control_points("A,1,2,3,4,5,6\nA,1,2,3,4,5,6\n", "e.csv"), GeorefError);
   EXPECT_THROW(parse_control_points("id,x,y,z,E,N,H,check\nA,1,2,3,4,5,6,maybe\n", "e.csv"),
                GeorefError);
+  // The header puts H in column 11; a row of 8 cells stops short of it (a fuzz finding: the
+  // row's width was checked against 7 or 8, not against the header's columns).
+  try {
+    parse_control_points("q,r,s,t,id,x,y,z,E,N,u,H\nA,1,2,3,4,5,6,7\n", "wide.csv");
+    ADD_FAILURE() << "a row narrower than its header was read";
+  } catch (const GeorefError& e) {
+    EXPECT_NE(std::string(e.what()).find("wide.csv:2: expected 12 columns"), std::string::npos)
+        << e.what();
+  }
   try {
     parse_control_points("A,1,2,3,4,5,6\nA,1,2,3,4,5,6\n", "dup.csv");
   } catch (const GeorefError& e) {
