@@ -135,7 +135,11 @@ void set_setting(LocalizerConfig& config, std::string_view name,
         } else if constexpr (std::is_same_v<T, std::vector<double>>) {
           // handled above
         } else {
-          *field = static_cast<T>(parse_number(*s, text, std::is_integral_v<T>));
+          const double v = parse_number(*s, text, std::is_integral_v<T>);
+          if (v > static_cast<double>(std::numeric_limits<T>::max()) ||
+              v < static_cast<double>(std::numeric_limits<T>::lowest()))
+            refuse(*s, text);  // the table's range outgrows the field's type
+          *field = static_cast<T>(v);
         }
       },
       f);

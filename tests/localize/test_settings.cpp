@@ -97,6 +97,19 @@ TEST(Settings, UnknownNamesAndBadValuesAreRefusedByName) {
   EXPECT_THROW(set_setting(c, "min_points", {"200", "300"}), SettingError);
 }
 
+TEST(Settings, EveryRangeFitsItsFieldsType) {
+  // A range wider than the field would cast out of range (undefined) instead of refusing.
+  for (const Setting& s : localizer_settings()) {
+    LocalizerConfig c;
+    const std::string top = setting_accepts(s).find("whole number") != std::string::npos
+                                ? std::to_string(static_cast<long long>(s.max))
+                                : "";
+    if (top.empty()) continue;
+    EXPECT_NO_THROW(set_setting(c, s.name, {top})) << s.name << " " << setting_accepts(s);
+    EXPECT_EQ(setting_value(c, s), top) << s.name;
+  }
+}
+
 TEST(Settings, RangesAreNamedInTheMessages) {
   const Setting* s = find_setting("verdict.min_score");
   ASSERT_NE(s, nullptr);
