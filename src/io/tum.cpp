@@ -50,9 +50,9 @@ Trajectory parse_tum(std::string_view text, const std::string& name) {
     for (int k = 1; k <= 3; ++k)
       if (std::abs(v[k]) > kMaxCoordinate)
         detail::fail(name, "line " + std::to_string(line_no) + ": position value " +
-                               std::to_string(k) +
-                               " is beyond 1e8 m, which no CRS on Earth reaches: not a "
-                               "trajectory in metres");
+                               std::to_string(k) + " is beyond " +
+                               std::to_string(static_cast<long long>(kMaxCoordinate)) +
+                               " m, which no CRS on Earth reaches: not a trajectory in metres");
     Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
     const double norm = q.norm();
     if (std::abs(norm - 1.0) > 1e-3)
